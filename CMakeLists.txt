@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+project(granum VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(GRANUM_WERROR "Treat warnings as errors" OFF)
+option(GRANUM_BUILD_TESTS "Build the tests" ON)
+option(GRANUM_BUILD_BENCH "Build the benchmarks" ON)
+
+find_package(OpenMP REQUIRED)
+find_package(fmt REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+
+# Reproducible floating point (scale-out.md 11): no contraction into FMA, never -ffast-math.
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+if(GRANUM_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+add_library(granum_core
+  src/granum/state/particle_store.cpp
+  src/granum/state/material.cpp
+  src/granum/contact/contact_law.cpp
+  src/granum/contact/damping/tsuji.cpp
+  src/granum/neighbor/neighbor_list.cpp
+  src/granum/sim/simulation.cpp
+  src/granum/sim/contact_forces.cpp
+)
+add_library(granum::core ALIAS granum_core)
+target_include_directories(granum_core PUBLIC src)
+target_link_libraries(granum_core PUBLIC OpenMP::OpenMP_CXX)
+target_compile_definitions(granum_core PUBLIC GRANUM_VERSION="${PROJECT_VERSION}")
+
+if(GRANUM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

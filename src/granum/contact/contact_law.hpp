@@ -1,0 +1,107 @@
+// ContactLaw: one slot per sub-model, each chosen by name in the case file.
+//
+//   normal:     linear | hertz                 (normal/)
+//   damping:    none | viscous | tsuji | edem  (damping/) -- sets gamma per pair, c = gamma sqrt(m* S)
+//   tangential: linear | mindlin               (tangential/)
+//   rolling:    none | cdt | epsd              (rolling/)
+// Presets: `hertz_mindlin` = hertz + tsuji + mindlin + cdt (the sand paper, EDEM's default) and
+// `linear` = linear + viscous + linear + none (the granule paper, PFC's linear model).
+//
+// The force on a contact, for every combination (physics.md 2):
+//   F_n = F_n,el(delta) - gamma sqrt(m* S_n) (v_rel . n)            along n, on i
+//   F_t = tangential spring-dashpot with Coulomb cap (tangential/history.hpp)
+//   T_i = -R_i' n x F_t + M_r,   T_j = -R_j' n x F_t - M_r
+// evaluate() is instantiated per combination (12 of them) so the loop over contacts, written once
+// in sim/contact_forces.cpp, makes no virtual call; the damping slot only changes gamma.
+#pragma once
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "granum/contact/geometry.hpp"
+#include "granum/contact/normal/hertz.hpp"
+#include "granum/contact/normal/linear_spring.hpp"
+#include "granum/contact/rolling/cdt.hpp"
+#include "granum/contact/rolling/epsd.hpp"
+#include "granum/contact/rolling/none.hpp"
+#include "granum/contact/tangential/linear_history.hpp"
+#include "granum/contact/tangential/mindlin.hpp"
+
+namespace granum::contact {
+
+enum class NormalKind { linear, hertz };
+enum class DampingKind { none, viscous, tsuji, edem };
+enum class TangentialKind { linear, mindlin };
+enum class RollingKind { none, cdt, epsd };
+
+struct ContactLawConfig {
+  NormalKind normal = NormalKind::hertz;
+  DampingKind damping = DampingKind::tsuji;
+  TangentialKind tangential = TangentialKind::mindlin;
+  RollingKind rolling = RollingKind::cdt;
+
+  static ContactLawConfig preset(const std::string& name);  // throws std::invalid_argument
+};
+
+// Names accepted in each slot, for parsing and messages.
+const std::vector<std::string>& normal_names();
+const std::vector<std::string>& damping_names();
+const std::vector<std::string>& tangential_names();
+const std::vector<std::string>& rolling_names();
+const std::vector<std::string>& preset_names();
+NormalKind parse_normal(const std::string& s);  // these throw std::invalid_argument
+DampingKind parse_damping(const std::string& s);
+TangentialKind parse_tangential(const std::string& s);
+RollingKind parse_rolling(const std::string& s);
+std::string to_string(NormalKind k);
+std::string to_string(DampingKind k);
+std::string to_string(TangentialKind k);
+std::string to_string(RollingKind k);
+
+// Fills p.gamma for the configured damping and normal model.
+void prepare_pair(const ContactLawConfig& cfg, state::PairParams& p);
+
+template <class Normal, class Tangential, class Rolling>
+struct Law {
+  // Force and torques on a touching pair (g.delta > 0); h is updated. No exception, no allocation.
+  static ContactForce evaluate(const ContactGeometry& g, const state::PairParams& p, ContactHistory& h,
+                               real_t dt) {
+    const NormalResult nr = Normal::evaluate(g, p);
+    const real_t v_n = dot(g.v_rel, g.n);
+    const real_t f_n = nr.f_el - p.gamma * std::sqrt(g.m_eff * nr.s_n) * v_n;
+    const Vec3 v_t = g.v_rel - v_n * g.n;
+    const real_t k_t = Tangential::stiffness(nr.s_n, g, p);
+    rotate_into_plane(h.xi, g.n);
+    const Vec3 f_t =
+        coulomb_spring_dashpot(h.xi, v_t, k_t, p.gamma * std::sqrt(g.m_eff * k_t), std::fabs(f_n), p.mu, dt);
+    const Vec3 m_r = Rolling::torque(g, p, h, nr, f_n, dt);
+    const Vec3 nxf = cross(g.n, f_t);
+    ContactForce out;
+    out.f = f_n * g.n + f_t;
+    out.t_i = -g.lever_i * nxf + m_r;
+    out.t_j = -g.lever_j * nxf - m_r;
+    out.f_n_el = nr.f_el;
+    return out;
+  }
+};
+
+// Calls fn.template operator()<Law<...>>() for the configured combination.
+template <class Fn>
+decltype(auto) dispatch(const ContactLawConfig& c, Fn&& fn) {
+  auto with_rolling = [&]<class N, class T>() -> decltype(auto) {
+    switch (c.rolling) {
+      case RollingKind::cdt: return fn.template operator()<Law<N, T, CdtRolling>>();
+      case RollingKind::epsd: return fn.template operator()<Law<N, T, EpsdRolling>>();
+      default: return fn.template operator()<Law<N, T, NoRolling>>();
+    }
+  };
+  auto with_tangential = [&]<class N>() -> decltype(auto) {
+    if (c.tangential == TangentialKind::mindlin)
+      return with_rolling.template operator()<N, MindlinTangential>();
+    return with_rolling.template operator()<N, LinearTangential>();
+  };
+  if (c.normal == NormalKind::hertz) return with_tangential.template operator()<Hertz>();
+  return with_tangential.template operator()<LinearSpring>();
+}
+
+}  // namespace granum::contact

@@ -1,0 +1,14 @@
+// Precision and index types shared by the whole engine.
+// real_t is named so that a mixed-precision or device build is one typedef away (scale-out.md 10).
+#pragma once
+#include <cstdint>
+
+namespace granum {
+
+using real_t = double;
+using index_t = std::int32_t;  // position in a store array; changes when arrays are reordered
+using ident_t = std::int64_t;     // global particle id; stable for the whole run, never reused
+
+inline constexpr real_t pi = 3.14159265358979323846;
+
+}  // namespace granum

@@ -1,0 +1,273 @@
+// The loop over contacts, written once for every combination of contact sub-models
+// (contact/contact_law.hpp), the neighbour rebuild that feeds it, and the fixed-order gather.
+#include <algorithm>
+#include <cmath>
+
+#include "granum/integrate/velocity_verlet.hpp"
+#include "granum/sim/simulation.hpp"
+
+namespace granum::sim {
+
+namespace {
+struct PairKey {
+  ident_t a, b;
+  contact::ContactHistory h;
+};
+struct WallKey {
+  ident_t a;
+  int w;
+  contact::ContactHistory h;
+};
+}  // namespace
+
+void Simulation::rebuild() {
+  if (!prepared_) prepare();
+  const std::size_t n = p_.n_owned();
+
+  // History of touching rows, keyed by ids; from a checkpoint on the first rebuild after restore.
+  std::vector<PairKey> old;
+  std::vector<WallKey> old_w;
+  if (!pending_pairs_.empty() || !pending_walls_.empty()) {
+    for (const auto& s : pending_pairs_) old.push_back({s.a, s.b, s.h});
+    for (const auto& s : pending_walls_) old_w.push_back({s.a, s.w, s.h});
+    pending_pairs_.clear();
+    pending_walls_.clear();
+  } else {
+    for (std::size_t r = 0; r < pc_.size(); ++r)
+      if (pc_.touching[r]) old.push_back({pc_.id_i[r], pc_.id_j[r], pc_.hist[r]});
+    for (std::size_t r = 0; r < wc_.size(); ++r)
+      if (wc_.touching[r]) old_w.push_back({wc_.id[r], wc_.w[r], wc_.hist[r]});
+  }
+  std::sort(old.begin(), old.end(), [](const PairKey& x, const PairKey& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
+  std::sort(old_w.begin(), old_w.end(), [](const WallKey& x, const WallKey& y) { return x.a != y.a ? x.a < y.a : x.w < y.w; });
+
+  if (cfg_.reorder_every > 0 && diag_.rebuilds % cfg_.reorder_every == 0 && n > 0)
+    p_.permute(cells_.cell_order(p_, cfg_.domain, skin_));
+
+  cells_.build(p_, cfg_.domain, skin_, candidates_);
+  const std::size_t m = candidates_.size();
+  pc_.resize(m);
+#pragma omp parallel for schedule(static)
+  for (std::size_t r = 0; r < m; ++r) {
+    const index_t i = candidates_.i[r], j = candidates_.j[r];
+    pc_.i[r] = i;
+    pc_.j[r] = j;
+    pc_.id_i[r] = p_.id[static_cast<std::size_t>(i)];
+    pc_.id_j[r] = p_.id[static_cast<std::size_t>(j)];
+    auto it = std::lower_bound(old.begin(), old.end(), std::pair{pc_.id_i[r], pc_.id_j[r]},
+                               [](const PairKey& k, const std::pair<ident_t, ident_t>& v) {
+                                 return k.a != v.first ? k.a < v.first : k.b < v.second;
+                               });
+    if (it != old.end() && it->a == pc_.id_i[r] && it->b == pc_.id_j[r]) pc_.hist[r] = it->h;
+  }
+
+  // Gather lists, each sorted by partner id.
+  pc_.start.assign(n + 1, 0);
+  for (std::size_t r = 0; r < m; ++r) {
+    ++pc_.start[static_cast<std::size_t>(pc_.i[r]) + 1];
+    ++pc_.start[static_cast<std::size_t>(pc_.j[r]) + 1];
+  }
+  for (std::size_t k = 0; k < n; ++k) pc_.start[k + 1] += pc_.start[k];
+  pc_.refs.resize(2 * m);
+  {
+    std::vector<std::int64_t> fill(pc_.start.begin(), pc_.start.end() - 1);
+    for (std::size_t r = 0; r < m; ++r) {
+      pc_.refs[static_cast<std::size_t>(fill[static_cast<std::size_t>(pc_.i[r])]++)] = static_cast<std::int64_t>(r << 1);
+      pc_.refs[static_cast<std::size_t>(fill[static_cast<std::size_t>(pc_.j[r])]++)] = static_cast<std::int64_t>((r << 1) | 1);
+    }
+  }
+#pragma omp parallel for schedule(dynamic, 512)
+  for (std::size_t k = 0; k < n; ++k) {
+    auto partner = [&](std::int64_t ref) {
+      const std::size_t r = static_cast<std::size_t>(ref >> 1);
+      return (ref & 1) ? pc_.id_i[r] : pc_.id_j[r];
+    };
+    std::sort(pc_.refs.begin() + pc_.start[k], pc_.refs.begin() + pc_.start[k + 1],
+              [&](std::int64_t a, std::int64_t b) { return partner(a) < partner(b); });
+  }
+
+  // Wall rows: every (grain, wall) within the skin, per grain in wall order.
+  const std::size_t nw = walls_.size();
+  wc_.start.assign(n + 1, 0);
+  std::vector<std::uint64_t> mask(n, 0);  // up to 64 walls per grain row block
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k) {
+    std::uint64_t bits = 0;
+    int cnt = 0;
+    for (std::size_t w = 0; w < nw && w < 64; ++w) {
+      Vec3 nrm;
+      if (walls_[w].gap(p_.x[k], p_.radius[k], nrm) < skin_) { bits |= (1ULL << w); ++cnt; }
+    }
+    mask[k] = bits;
+    wc_.start[k + 1] = cnt;
+  }
+  for (std::size_t k = 0; k < n; ++k) wc_.start[k + 1] += wc_.start[k];
+  wc_.resize(static_cast<std::size_t>(wc_.start[n]));
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k) {
+    std::size_t r = static_cast<std::size_t>(wc_.start[k]);
+    for (std::size_t w = 0; w < nw && w < 64; ++w) {
+      if (!(mask[k] & (1ULL << w))) continue;
+      wc_.p[r] = static_cast<index_t>(k);
+      wc_.w[r] = static_cast<int>(w);
+      wc_.id[r] = p_.id[k];
+      auto it = std::lower_bound(old_w.begin(), old_w.end(), std::pair{p_.id[k], static_cast<int>(w)},
+                                 [](const WallKey& key, const std::pair<ident_t, int>& v) {
+                                   return key.a != v.first ? key.a < v.first : key.w < v.second;
+                                 });
+      if (it != old_w.end() && it->a == p_.id[k] && it->w == static_cast<int>(w)) wc_.hist[r] = it->h;
+      ++r;
+    }
+  }
+  wc_.by_wall_id.resize(wc_.size());
+  for (std::size_t r = 0; r < wc_.size(); ++r) wc_.by_wall_id[r] = static_cast<std::int64_t>(r);
+  std::sort(wc_.by_wall_id.begin(), wc_.by_wall_id.end(), [&](std::int64_t a, std::int64_t b) {
+    const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
+    return wc_.w[ua] != wc_.w[ub] ? wc_.w[ua] < wc_.w[ub] : wc_.id[ua] < wc_.id[ub];
+  });
+
+  x_at_rebuild_.assign(p_.x.begin(), p_.x.begin() + static_cast<std::ptrdiff_t>(n));
+  wall_at_rebuild_.resize(nw);
+  for (std::size_t w = 0; w < nw; ++w) wall_at_rebuild_[w] = walls_[w].displacement;
+  need_rebuild_ = false;
+  ++diag_.rebuilds;
+}
+
+void Simulation::pair_forces() {
+  const std::size_t m = pc_.size();
+  const int nm = materials_.size();
+  const real_t dt = cfg_.dt;
+  const Domain dom = cfg_.domain;
+  real_t max_ratio = 0;
+  contact::dispatch(cfg_.law, [&]<class Law>() {
+#pragma omp parallel for schedule(static) reduction(max : max_ratio)
+    for (std::size_t r = 0; r < m; ++r) {
+      const auto i = static_cast<std::size_t>(pc_.i[r]), j = static_cast<std::size_t>(pc_.j[r]);
+      const Vec3 d = dom.separation(p_.x[j], p_.x[i]);  // x_i - x_j
+      const real_t dist2 = norm2(d);
+      const real_t rs = p_.radius[i] + p_.radius[j];
+      if (dist2 >= rs * rs || dist2 == 0) {
+        if (pc_.touching[r]) {
+          pc_.touching[r] = 0;
+          pc_.hist[r] = {};
+          pc_.f[r] = {};
+          pc_.t_i[r] = {};
+          pc_.t_j[r] = {};
+          pc_.overlap[r] = 0;
+          pc_.f_n[r] = 0;
+        }
+        continue;
+      }
+      const contact::ContactGeometry g = contact::pair_geometry(
+          d, std::sqrt(dist2), p_.radius[i], p_.radius[j], p_.mass[i], p_.mass[j], p_.inv_inertia[i],
+          p_.inv_inertia[j], p_.v[i], p_.v[j], p_.omega[i], p_.omega[j]);
+      const auto& pp = pairs_[static_cast<std::size_t>(p_.material[i] * nm + p_.material[j])];
+      const contact::ContactForce cf = Law::evaluate(g, pp, pc_.hist[r], dt);
+      pc_.touching[r] = 1;
+      pc_.f[r] = cf.f;
+      pc_.t_i[r] = cf.t_i;
+      pc_.t_j[r] = cf.t_j;
+      pc_.overlap[r] = g.delta;
+      pc_.f_n[r] = cf.f_n_el;
+      max_ratio = std::max(max_ratio, g.delta / g.r_min);
+    }
+    return 0;
+  });
+  diag_.max_overlap_ratio = max_ratio;
+}
+
+void Simulation::wall_forces() {
+  const std::size_t m = wc_.size();
+  const std::size_t nm = static_cast<std::size_t>(materials_.size());
+  const real_t dt = cfg_.dt;
+  real_t max_ratio = diag_.max_overlap_ratio;
+  contact::dispatch(cfg_.law, [&]<class Law>() {
+#pragma omp parallel for schedule(static) reduction(max : max_ratio)
+    for (std::size_t r = 0; r < m; ++r) {
+      const auto k = static_cast<std::size_t>(wc_.p[r]);
+      const auto& wall = walls_[static_cast<std::size_t>(wc_.w[r])];
+      Vec3 n;
+      const real_t gap = wall.gap(p_.x[k], p_.radius[k], n);
+      if (gap >= 0 || norm2(n) == 0) {
+        if (wc_.touching[r]) {
+          wc_.touching[r] = 0;
+          wc_.hist[r] = {};
+          wc_.f[r] = {};
+          wc_.t[r] = {};
+          wc_.overlap[r] = 0;
+          wc_.f_n[r] = 0;
+        }
+        continue;
+      }
+      const contact::ContactGeometry g = contact::wall_geometry(n, -gap, p_.radius[k], p_.mass[k], p_.inv_inertia[k],
+                                                                p_.v[k], p_.omega[k], wall.velocity);
+      const auto& pp = wall_pairs_[static_cast<std::size_t>(wc_.w[r]) * nm + static_cast<std::size_t>(p_.material[k])];
+      const contact::ContactForce cf = Law::evaluate(g, pp, wc_.hist[r], dt);
+      wc_.touching[r] = 1;
+      wc_.f[r] = cf.f;
+      wc_.t[r] = cf.t_i;
+      wc_.x_c[r] = p_.x[k] - g.lever_i * n;
+      wc_.overlap[r] = g.delta;
+      wc_.f_n[r] = cf.f_n_el;
+      max_ratio = std::max(max_ratio, g.delta / g.r_min);
+    }
+    return 0;
+  });
+  diag_.max_overlap_ratio = max_ratio;
+
+  // Wall totals in (wall, id) order: exact reproducibility of servo inputs (scale-out.md 7).
+  for (auto& w : walls_) {
+    w.force = {};
+    w.torque = {};
+    w.contacts = 0;
+  }
+  for (std::int64_t ref : wc_.by_wall_id) {
+    const auto r = static_cast<std::size_t>(ref);
+    if (!wc_.touching[r]) continue;
+    auto& w = walls_[static_cast<std::size_t>(wc_.w[r])];
+    const Vec3 xk = p_.x[static_cast<std::size_t>(wc_.p[r])];
+    w.force -= wc_.f[r];
+    w.torque -= cross(xk - w.point, wc_.f[r]) + wc_.t[r];
+    ++w.contacts;
+  }
+}
+
+void Simulation::gather() {
+  const std::size_t n = p_.n_owned();
+  const Vec3 g = cfg_.gravity;
+  const real_t alpha = cfg_.local_damping;
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k) {
+    Vec3 f = p_.mass[k] * g, t{};
+    int c = 0;
+    for (std::int64_t s = pc_.start[k]; s < pc_.start[k + 1]; ++s) {
+      const std::int64_t ref = pc_.refs[static_cast<std::size_t>(s)];
+      const auto r = static_cast<std::size_t>(ref >> 1);
+      if (!pc_.touching[r]) continue;
+      ++c;
+      if (ref & 1) {
+        f -= pc_.f[r];
+        t += pc_.t_j[r];
+      } else {
+        f += pc_.f[r];
+        t += pc_.t_i[r];
+      }
+    }
+    for (std::int64_t s = wc_.start[k]; s < wc_.start[k + 1]; ++s) {
+      const auto r = static_cast<std::size_t>(s);
+      if (!wc_.touching[r]) continue;
+      ++c;
+      f += wc_.f[r];
+      t += wc_.t[r];
+    }
+    if (alpha > 0) {
+      f = integrate::local_damping(f, p_.v[k], alpha);
+      t = integrate::local_damping(t, p_.omega[k], alpha);
+    }
+    p_.force[k] = f;
+    p_.torque[k] = t;
+    p_.contacts[k] = c;
+  }
+}
+
+}  // namespace granum::sim

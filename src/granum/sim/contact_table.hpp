@@ -1,0 +1,59 @@
+// Contact tables: per-contact arrays for particle-particle and particle-wall contacts.
+//
+// Each candidate pair from the neighbour list owns one row: its slots, the ids of both sides
+// (the key, scale-out.md 3), its history, and the force and torques of this step. Forces are
+// computed once per row, then each grain gathers its rows in a fixed order (partners sorted by
+// id; walls by index), so the sum is bitwise independent of the thread count, the store order and
+// the rebuild timing (scale-out.md 4). A row whose pair is not touching has zero history: when a
+// contact ends, its history ends with it. At a rebuild the history of touching rows is carried
+// to the new rows by id key.
+//
+// Room for parallel bonds: a bond table keyed by the same id pair will sit beside these; a bonded
+// pair's row is then skipped by the contact kernel until the bond breaks.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "granum/contact/geometry.hpp"
+
+namespace granum::sim {
+
+struct PairContacts {
+  std::vector<index_t> i, j;   // slots; id_i < id_j
+  std::vector<ident_t> id_i, id_j;
+  std::vector<contact::ContactHistory> hist;
+  std::vector<Vec3> f, t_i, t_j;       // force on i [N], torques [N m]
+  std::vector<real_t> overlap;         // [m], 0 when apart
+  std::vector<real_t> f_n;             // elastic normal force [N]
+  std::vector<std::uint8_t> touching;
+  // Gather lists: rows of slot s are refs[start[s] .. start[s+1]), each (row << 1 | is_j).
+  std::vector<std::int64_t> start;
+  std::vector<std::int64_t> refs;
+
+  std::size_t size() const { return i.size(); }
+  void resize(std::size_t n) {
+    i.resize(n); j.resize(n); id_i.resize(n); id_j.resize(n); hist.assign(n, {});
+    f.assign(n, {}); t_i.assign(n, {}); t_j.assign(n, {}); overlap.assign(n, 0); f_n.assign(n, 0);
+    touching.assign(n, 0);
+  }
+};
+
+struct WallContacts {
+  std::vector<index_t> p;      // slot
+  std::vector<int> w;          // wall index
+  std::vector<ident_t> id;
+  std::vector<contact::ContactHistory> hist;
+  std::vector<Vec3> f, t, x_c;  // force and torque on the grain [N], [N m]; contact point [m]
+  std::vector<real_t> overlap, f_n;
+  std::vector<std::uint8_t> touching;
+  std::vector<std::int64_t> start;  // rows of slot s: start[s] .. start[s+1]
+  std::vector<std::int64_t> by_wall_id;  // rows sorted by (wall, id): the wall-force sum order
+
+  std::size_t size() const { return p.size(); }
+  void resize(std::size_t n) {
+    p.resize(n); w.resize(n); id.resize(n); hist.assign(n, {}); f.assign(n, {}); t.assign(n, {});
+    x_c.assign(n, {}); overlap.assign(n, 0); f_n.assign(n, 0); touching.assign(n, 0);
+  }
+};
+
+}  // namespace granum::sim

@@ -1,0 +1,253 @@
+#include "granum/sim/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "granum/core/error.hpp"
+#include "granum/integrate/time_step.hpp"
+#include "granum/integrate/velocity_verlet.hpp"
+
+namespace granum::sim {
+
+Simulation::Simulation(state::MaterialTable materials, SimulationConfig cfg)
+    : materials_(std::move(materials)), cfg_(std::move(cfg)) {
+  if (!(cfg_.dt > 0)) throw std::invalid_argument("time step must be > 0");
+}
+
+int Simulation::add_wall(const walls::Wall& w) {
+  walls_.push_back(w);
+  prepared_ = false;
+  need_rebuild_ = true;
+  return static_cast<int>(walls_.size()) - 1;
+}
+
+ident_t Simulation::add_particle(const state::ParticleInit& init) {
+  const ident_t id = p_.add(init, materials_[init.material].density);
+  need_rebuild_ = true;
+  if (prepared_ && init.radius < r_min_) prepared_ = false;
+  return id;
+}
+
+void Simulation::remove_particles(const std::vector<ident_t>& ids) {
+  std::vector<index_t> slots;
+  for (ident_t id : ids) {
+    const index_t s = p_.slot_of(id);
+    if (s >= 0) slots.push_back(s);
+  }
+  p_.remove(slots);
+  need_rebuild_ = true;
+}
+
+void Simulation::prepare() {
+  const int nm = materials_.size();
+  pairs_.resize(static_cast<std::size_t>(nm * nm));
+  for (int a = 0; a < nm; ++a)
+    for (int b = 0; b < nm; ++b) {
+      if (b < a) {
+        pairs_[static_cast<std::size_t>(a * nm + b)] = pairs_[static_cast<std::size_t>(b * nm + a)];
+        continue;
+      }
+      state::PairParams pp = materials_.mix(a, b);
+      contact::prepare_pair(cfg_.law, pp);
+      pairs_[static_cast<std::size_t>(a * nm + b)] = pp;
+    }
+  wall_pairs_.resize(walls_.size() * static_cast<std::size_t>(nm));
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    for (int m = 0; m < nm; ++m) wall_pairs_[w * static_cast<std::size_t>(nm) + static_cast<std::size_t>(m)] =
+        pairs_[static_cast<std::size_t>(walls_[w].material * nm + m)];
+  r_min_ = std::numeric_limits<real_t>::max();
+  for (std::size_t k = 0; k < p_.n_owned(); ++k) r_min_ = std::min(r_min_, p_.radius[k]);
+  if (p_.n_owned() == 0) r_min_ = 0;
+  skin_ = cfg_.skin > 0 ? cfg_.skin : 0.2 * r_min_;
+  prepared_ = true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// One time step. The physics order, in one screen:
+void Simulation::step() {
+  if (!prepared_) prepare();
+  if (!forces_valid_) compute_forces();
+  update_walls();   // prescribed or controlled wall motion over [t, t+dt]
+  first_half();     // half kick, drift, rotate, periodic wrap
+  const bool due = need_rebuild_ || [&] {
+    real_t maxd2 = 0;
+#pragma omp parallel for reduction(max : maxd2) schedule(static)
+    for (std::size_t k = 0; k < p_.n_owned(); ++k) maxd2 = std::max(maxd2, norm2(p_.x[k] - x_at_rebuild_[k]));
+    real_t maxw = 0;
+    for (std::size_t w = 0; w < walls_.size(); ++w) maxw = std::max(maxw, norm(walls_[w].displacement - wall_at_rebuild_[w]));
+    const real_t maxd = std::sqrt(maxd2);
+    return 2 * maxd > skin_ || maxd + maxw > skin_;
+  }();
+  if (due) rebuild();  // neighbour list and contact rows, history carried by id key
+  pair_forces();    // particle-particle rows
+  wall_forces();    // particle-wall rows and wall totals
+  gather();         // per-grain sums in fixed order, gravity, local damping
+  second_half();    // half kick, blow-up checks
+  time_ += cfg_.dt;
+  ++step_;
+}
+// ---------------------------------------------------------------------------------------------
+
+void Simulation::compute_forces() {
+  if (!prepared_) prepare();
+  rebuild();
+  pair_forces();
+  wall_forces();
+  gather();
+  forces_valid_ = true;
+}
+
+void Simulation::update_walls() {
+  const real_t dt = cfg_.dt;
+  for (auto& w : walls_) {
+    // velocity at mid-step, so a ramp moves the wall by the integral of v over the step
+    w.velocity = w.motion.velocity_at(time_ + 0.5 * dt);
+    const Vec3 dx = w.velocity * dt;
+    w.point += dx;
+    w.displacement += dx;
+  }
+}
+
+void Simulation::first_half() {
+  const real_t h = 0.5 * cfg_.dt, dt = cfg_.dt;
+  const std::size_t n = p_.n_owned();
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k) {
+    p_.v[k] += (h * p_.inv_mass[k]) * p_.force[k];
+    p_.omega[k] += (h * p_.inv_inertia[k]) * p_.torque[k];
+    p_.x[k] += dt * p_.v[k];
+    p_.q[k] = rotate_by(p_.q[k], p_.omega[k], dt);
+    cfg_.domain.wrap(p_.x[k]);
+  }
+}
+
+void Simulation::second_half() {
+  const real_t h = 0.5 * cfg_.dt;
+  const std::size_t n = p_.n_owned();
+  real_t vmax2 = 0;
+  int bad = 0;
+#pragma omp parallel for schedule(static) reduction(max : vmax2) reduction(| : bad)
+  for (std::size_t k = 0; k < n; ++k) {
+    p_.v[k] += (h * p_.inv_mass[k]) * p_.force[k];
+    p_.omega[k] += (h * p_.inv_inertia[k]) * p_.torque[k];
+    vmax2 = std::max(vmax2, norm2(p_.v[k]));
+    bad |= !(isfinite(p_.x[k]) && isfinite(p_.v[k]) && isfinite(p_.omega[k]));
+  }
+  if (bad) blow_up("a position or velocity is not finite (NaN or inf)");
+  if (diag_.max_overlap_ratio > cfg_.max_overlap) blow_up("overlap above max_overlap");
+  if (std::sqrt(vmax2) * cfg_.dt > cfg_.max_step_travel * r_min_) blow_up("a grain moves too far in one step");
+}
+
+void Simulation::blow_up(const std::string& what) const {
+  std::ostringstream s;
+  s.precision(4);
+  s << "numerical blow-up at step " << step_ << ", t = " << time_ << " s: " << what << ".\n";
+  // worst grains: largest overlap and largest speed, and any non-finite one
+  real_t worst = -1;
+  std::size_t wr = 0;
+  for (std::size_t r = 0; r < pc_.size(); ++r) {
+    const real_t ratio = pc_.overlap[r] / std::min(p_.radius[pc_.i[r]], p_.radius[pc_.j[r]]);
+    if (ratio > worst) { worst = ratio; wr = r; }
+  }
+  for (std::size_t r = 0; r < wc_.size(); ++r) {
+    const real_t ratio = wc_.overlap[r] / p_.radius[wc_.p[r]];
+    if (ratio > worst) { worst = ratio; wr = pc_.size() + r; }
+  }
+  if (worst > 0) {
+    if (wr < pc_.size())
+      s << "  largest overlap: grains " << pc_.id_i[wr] << " and " << pc_.id_j[wr] << ", delta = " << pc_.overlap[wr]
+        << " m = " << worst << " of the smaller radius (limit max_overlap = " << cfg_.max_overlap << ")\n";
+    else
+      s << "  largest overlap: grain " << wc_.id[wr - pc_.size()] << " on wall '" << walls_[static_cast<std::size_t>(wc_.w[wr - pc_.size()])].name
+        << "', delta = " << wc_.overlap[wr - pc_.size()] << " m = " << worst << " of its radius (limit max_overlap = "
+        << cfg_.max_overlap << ")\n";
+  }
+  real_t vmax = -1;
+  std::size_t kv = 0;
+  for (std::size_t k = 0; k < p_.n_owned(); ++k) {
+    const real_t v = norm(p_.v[k]);
+    if (!(v <= vmax)) { vmax = v; kv = k; }
+    if (!isfinite(p_.x[k]) || !std::isfinite(v)) { kv = k; vmax = v; break; }
+  }
+  if (p_.n_owned())
+    s << "  fastest grain: id " << p_.id[kv] << ", |v| = " << vmax << " m/s, moves " << vmax * cfg_.dt
+      << " m per step (limit " << cfg_.max_step_travel << " R_min = " << cfg_.max_step_travel * r_min_ << " m)\n";
+  const real_t dtr = rayleigh_step();
+  s << "  time step dt = " << cfg_.dt << " s = " << (dtr > 0 ? cfg_.dt / dtr : 0)
+    << " of the Rayleigh step " << dtr << " s; a step above about 0.3 of it, too soft walls, or too fast loading"
+    << " are the usual causes";
+  throw BlowUpError(s.str());
+}
+
+real_t Simulation::rayleigh_step() const {
+  real_t best = 0;
+  for (std::size_t k = 0; k < p_.n_owned(); ++k) {
+    const auto& m = materials_[p_.material[k]];
+    const real_t t = integrate::rayleigh_step(p_.radius[k], m.density, m.shear_modulus(), m.nu);
+    if (best == 0 || t < best) best = t;
+  }
+  return best;
+}
+
+real_t Simulation::kinetic_energy() const {
+  real_t e = 0;
+  for (index_t s : p_.by_id()) e += 0.5 * p_.mass[static_cast<std::size_t>(s)] * norm2(p_.v[static_cast<std::size_t>(s)]);
+  return e;
+}
+
+real_t Simulation::rotational_energy() const {
+  real_t e = 0;
+  for (index_t s : p_.by_id())
+    e += 0.5 / p_.inv_inertia[static_cast<std::size_t>(s)] * norm2(p_.omega[static_cast<std::size_t>(s)]);
+  return e;
+}
+
+real_t Simulation::max_speed() const {
+  real_t v = 0;
+  for (std::size_t k = 0; k < p_.n_owned(); ++k) v = std::max(v, norm2(p_.v[k]));
+  return std::sqrt(v);
+}
+
+std::int64_t Simulation::contact_count() const {
+  std::int64_t c = 0;
+  for (auto t : pc_.touching) c += t;
+  return c;
+}
+
+std::int64_t Simulation::wall_contact_count() const {
+  std::int64_t c = 0;
+  for (auto t : wc_.touching) c += t;
+  return c;
+}
+
+real_t Simulation::coordination_number() const {
+  return p_.n_owned() ? 2.0 * static_cast<real_t>(contact_count()) / static_cast<real_t>(p_.n_owned()) : 0;
+}
+
+std::vector<Simulation::SavedPairHistory> Simulation::saved_pair_history() const {
+  std::vector<SavedPairHistory> out;
+  for (std::size_t r = 0; r < pc_.size(); ++r)
+    if (pc_.touching[r]) out.push_back({pc_.id_i[r], pc_.id_j[r], pc_.hist[r]});
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.a != b.a ? a.a < b.a : a.b < b.b; });
+  return out;
+}
+
+std::vector<Simulation::SavedWallHistory> Simulation::saved_wall_history() const {
+  std::vector<SavedWallHistory> out;
+  for (std::size_t r = 0; r < wc_.size(); ++r)
+    if (wc_.touching[r]) out.push_back({wc_.id[r], wc_.w[r], wc_.hist[r]});
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.w != b.w ? a.w < b.w : a.a < b.a; });
+  return out;
+}
+
+void Simulation::restore_history(std::vector<SavedPairHistory> pairs, std::vector<SavedWallHistory> walls) {
+  pending_pairs_ = std::move(pairs);
+  pending_walls_ = std::move(walls);
+  need_rebuild_ = true;
+  forces_valid_ = true;  // the checkpoint carries the forces of its last step
+}
+
+}  // namespace granum::sim

@@ -1,0 +1,132 @@
+// Simulation: owns the whole state of one run and advances it by one time step (step()).
+// No globals; protocols and outputs act on it through this interface.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "granum/contact/contact_law.hpp"
+#include "granum/core/domain.hpp"
+#include "granum/neighbor/neighbor_list.hpp"
+#include "granum/sim/contact_table.hpp"
+#include "granum/state/material.hpp"
+#include "granum/state/particle_store.hpp"
+#include "granum/walls/wall.hpp"
+
+namespace granum::sim {
+
+struct SimulationConfig {
+  contact::ContactLawConfig law;
+  Domain domain;
+  Vec3 gravity{0, 0, -9.81};     // [m/s^2]
+  real_t dt = 0;                 // [s], > 0
+  real_t skin = 0;               // neighbour skin [m]; 0 means 0.1 * d_min at setup
+  real_t local_damping = 0;      // alpha of PFC local non-viscous damping [-], in [0, 1)
+  real_t max_overlap = 0.1;      // blow-up when delta / min(R_i, R_j) exceeds this [-]
+  real_t max_step_travel = 0.1;  // blow-up when |v| dt exceeds this fraction of R_min [-]
+  int reorder_every = 20;        // sort the store by cell every this many rebuilds (0: never)
+};
+
+struct Diagnostics {
+  std::int64_t rebuilds = 0;
+  real_t max_overlap_ratio = 0;  // max delta / min(R_i, R_j) over contacts, last step
+};
+
+class Simulation {
+ public:
+  Simulation(state::MaterialTable materials, SimulationConfig cfg);
+
+  state::ParticleStore& particles() { return p_; }
+  const state::ParticleStore& particles() const { return p_; }
+  const state::MaterialTable& materials() const { return materials_; }
+  const SimulationConfig& config() const { return cfg_; }
+  std::vector<walls::Wall>& walls() { return walls_; }
+  const std::vector<walls::Wall>& walls() const { return walls_; }
+  int add_wall(const walls::Wall& w);
+
+  // Adds a grain; invalidates the neighbour list. Returns its id.
+  ident_t add_particle(const state::ParticleInit& init);
+  void remove_particles(const std::vector<ident_t>& ids);
+
+  // Forces the next step to rebuild the neighbour list (after grains were moved by hand).
+  void invalidate_neighbors() { need_rebuild_ = true; }
+
+  void step();
+  void run(std::int64_t steps) { for (std::int64_t k = 0; k < steps; ++k) step(); }
+
+  real_t time() const { return time_; }
+  std::int64_t step_count() const { return step_; }
+  real_t dt() const { return cfg_.dt; }
+  void set_dt(real_t dt) { cfg_.dt = dt; }
+  void set_time(real_t t, std::int64_t step) { time_ = t; step_ = step; }
+  real_t skin() const { return skin_; }
+  void set_gravity(const Vec3& g) { cfg_.gravity = g; }
+
+  // Pair parameters of two materials as the contact law uses them (gamma set).
+  const state::PairParams& pair(int ma, int mb) const {
+    return pairs_[static_cast<std::size_t>(ma * materials_.size() + mb)];
+  }
+
+  // Reductions in id order, so that they are bitwise reproducible.
+  real_t kinetic_energy() const;             // translational [J]
+  real_t rotational_energy() const;          // [J]
+  real_t max_speed() const;                  // [m/s]
+  std::int64_t contact_count() const;        // touching particle-particle pairs
+  std::int64_t wall_contact_count() const;
+  real_t coordination_number() const;        // 2 * pair contacts / N (walls not counted)
+
+  // Rayleigh step of the current grains [s] (0 when there are none).
+  real_t rayleigh_step() const;
+
+  const PairContacts& pair_contacts() const { return pc_; }
+  PairContacts& pair_contacts() { return pc_; }
+  const WallContacts& wall_contacts() const { return wc_; }
+  WallContacts& wall_contacts() { return wc_; }
+  const Diagnostics& diagnostics() const { return diag_; }
+
+  // Contact histories keyed by ids, for checkpoints; restore before the first step.
+  struct SavedPairHistory { ident_t a, b; contact::ContactHistory h; };
+  struct SavedWallHistory { ident_t a; int w; contact::ContactHistory h; };
+  std::vector<SavedPairHistory> saved_pair_history() const;
+  std::vector<SavedWallHistory> saved_wall_history() const;
+  void restore_history(std::vector<SavedPairHistory> pairs, std::vector<SavedWallHistory> walls);
+
+  // Evaluates forces for the current state without moving anything (needed once before the first
+  // step; step() calls it by itself).
+  void compute_forces();
+
+ private:
+  void prepare();
+  void rebuild();
+  void update_walls();
+  void first_half();
+  void pair_forces();
+  void wall_forces();
+  void gather();
+  void second_half();
+  [[noreturn]] void blow_up(const std::string& what) const;
+
+  state::MaterialTable materials_;
+  SimulationConfig cfg_;
+  state::ParticleStore p_;
+  std::vector<walls::Wall> walls_;
+  std::vector<state::PairParams> pairs_;       // materials x materials
+  std::vector<state::PairParams> wall_pairs_;  // per wall x materials
+  neighbor::CellList cells_;
+  neighbor::PairList candidates_;
+  PairContacts pc_;
+  WallContacts wc_;
+  std::vector<Vec3> x_at_rebuild_;
+  std::vector<Vec3> wall_at_rebuild_;
+  Diagnostics diag_;
+  real_t skin_ = 0;
+  real_t r_min_ = 0;
+  real_t time_ = 0;
+  std::int64_t step_ = 0;
+  bool prepared_ = false;
+  bool need_rebuild_ = true;
+  bool forces_valid_ = false;
+  std::vector<SavedPairHistory> pending_pairs_;
+  std::vector<SavedWallHistory> pending_walls_;
+};
+
+}  // namespace granum::sim

@@ -1,0 +1,63 @@
+// The cell list must find exactly the brute-force pair set (Cabana's neighbour unit test idea),
+// on random polydisperse sets with diameter ratio 3, before and after random moves.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+
+#include "granum/core/rng.hpp"
+#include "granum/neighbor/neighbor_list.hpp"
+
+using namespace granum;
+
+namespace {
+
+std::vector<std::pair<ident_t, ident_t>> cell_pairs(const state::ParticleStore& p, const Domain& d, real_t skin) {
+  neighbor::CellList cl;
+  neighbor::PairList pl;
+  cl.build(p, d, skin, pl);
+  std::vector<std::pair<ident_t, ident_t>> out;
+  for (std::size_t k = 0; k < pl.size(); ++k) {
+    const ident_t a = p.id[static_cast<std::size_t>(pl.i[k])], b = p.id[static_cast<std::size_t>(pl.j[k])];
+    EXPECT_LT(a, b);
+    out.emplace_back(a, b);
+  }
+  std::sort(out.begin(), out.end());
+  EXPECT_TRUE(std::adjacent_find(out.begin(), out.end()) == out.end()) << "duplicate pair";
+  return out;
+}
+
+void check(bool periodic) {
+  const int n = 10000;
+  const real_t L = 0.06;  // solid fraction about 0.3 for radii 0.5 ... 1.5 mm
+  Domain d;
+  d.lo = {0, 0, 0};
+  d.hi = {L, L, L};
+  d.periodic[0] = d.periodic[1] = periodic;
+  state::ParticleStore p;
+  for (int k = 0; k < n; ++k) {
+    const auto u = static_cast<std::uint64_t>(k);
+    const real_t r = 0.5e-3 + 1.0e-3 * uniform01(1, 0, u);
+    p.add({-1, r, 0, {L * uniform01(1, 1, u), L * uniform01(1, 2, u), L * uniform01(1, 3, u)}, {}, {}}, 1000);
+  }
+  const real_t skin = 0.2e-3;
+  EXPECT_EQ(cell_pairs(p, d, skin), neighbor::brute_force_pairs(p, d, skin));
+  for (int round = 0; round < 5; ++round) {
+    for (int k = 0; k < n; ++k) {
+      const auto u = static_cast<std::uint64_t>(k + n * (round + 1));
+      Vec3 dx{uniform01(2, 1, u) - 0.5, uniform01(2, 2, u) - 0.5, uniform01(2, 3, u) - 0.5};
+      p.x[static_cast<std::size_t>(k)] += 4e-3 * dx;
+      d.wrap(p.x[static_cast<std::size_t>(k)]);
+    }
+    // reorder the store too: the pair set must not depend on it
+    std::vector<index_t> order(static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k) order[static_cast<std::size_t>(k)] = (k * 7919) % n;
+    p.permute(order);
+    EXPECT_EQ(cell_pairs(p, d, skin), neighbor::brute_force_pairs(p, d, skin)) << "round " << round;
+  }
+}
+
+TEST(CellList, MatchesBruteForcePolydisperse) { check(false); }
+TEST(CellList, MatchesBruteForcePeriodic) { check(true); }
+
+}  // namespace
