@@ -35,6 +35,16 @@ target_include_directories(granum_core PUBLIC src)
 target_link_libraries(granum_core PUBLIC OpenMP::OpenMP_CXX)
 target_compile_definitions(granum_core PUBLIC GRANUM_VERSION="${PROJECT_VERSION}")
 
+# I/O around the engine: ParaView output, checkpoints, particle import/export (src/granum/io).
+add_subdirectory(src/granum/io)
+# The program: case files, stages, runner, outputs, command line (src/granum/app, apps/granum).
+add_subdirectory(src/granum/app)
+add_subdirectory(apps/granum)
+
+if(GRANUM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
 if(GRANUM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -5,11 +5,15 @@ include(GoogleTest)
 function(granum_test name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE granum::core GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES LABELS ${label} ENVIRONMENT "OMP_NUM_THREADS=2")
 endfunction()
 
 granum_test(unit_core unit unit/core_test.cpp)
 granum_test(unit_neighbor unit unit/neighbor_test.cpp)
-granum_test(verify_impact verify verify/impact_test.cpp)
+
+
+add_subdirectory(verify)
+add_subdirectory(io)
+add_subdirectory(program)

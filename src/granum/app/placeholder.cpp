@@ -1,0 +1,2 @@
+// replaced by the case-file and runner sources
+namespace granum::app {}

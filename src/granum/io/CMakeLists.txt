@@ -1,0 +1,5 @@
+add_library(granum_io
+  atomic_file.cpp
+)
+add_library(granum::io ALIAS granum_io)
+target_link_libraries(granum_io PUBLIC granum::core fmt::fmt)

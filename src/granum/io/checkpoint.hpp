@@ -1,0 +1,38 @@
+// Checkpoints: the full state of a run in one versioned, checksummed binary file, sorted by id so
+// any thread count (later any rank count) can read it (scale-out.md 9).
+//
+// Holds: particles (id, radius, material, x, v, omega, q, force, torque), contact and wall-contact
+// histories keyed by ids, walls (position, velocity, displacement, motion state), time and step,
+// and what the program around the engine needs to resume: the case text, the --set overrides and
+// an opaque runner-state blob (stage progress, controller state, RNG counters, output cadence).
+// A restarted run continues bitwise where it stopped.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "granum/sim/simulation.hpp"
+
+namespace granum::io {
+
+struct CheckpointMeta {
+  std::string case_path;                   // as given on the command line
+  std::string case_text;                   // the case file's text at the start of the run
+  std::vector<std::string> overrides;      // --set key=value, in order
+  std::uint64_t seed = 0;
+  std::vector<std::uint8_t> runner_state;  // opaque to the engine
+};
+
+// Writes atomically. Throws std::runtime_error on I/O failure.
+void write_checkpoint(const std::filesystem::path& path, const sim::Simulation& sim, const CheckpointMeta& meta);
+
+// Reads and verifies the header, version and checksum; throws granum::FileFormatError with a
+// clear message for a corrupt, truncated or foreign file.
+CheckpointMeta read_checkpoint_meta(const std::filesystem::path& path);
+
+// Restores the dynamic state into a Simulation freshly built from the same case (same materials,
+// same walls in the same order). Throws granum::FileFormatError when they do not match.
+void restore_checkpoint(const std::filesystem::path& path, sim::Simulation& sim);
+
+}  // namespace granum::io

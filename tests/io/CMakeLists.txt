@@ -1,0 +1,1 @@
+# io tests (ParaView read-back, checkpoints, import)

@@ -1,0 +1,1 @@
+# program tests (case files, bad-input corpus, stages, CLI)

@@ -1,0 +1,1 @@
+granum_test(verify_impact verify impact_test.cpp)
