@@ -1,1 +1,9 @@
 find_package(benchmark REQUIRED)
+
+# Google Benchmark kernels: the contact law and the neighbour-list build.
+add_executable(bench_kernels kernels.cpp)
+target_link_libraries(bench_kernels PRIVATE granum::core benchmark::benchmark)
+
+# Whole-step throughput on the peers' dense lattice case (../shared/peers/README.md).
+add_executable(bench_throughput throughput.cpp)
+target_link_libraries(bench_throughput PRIVATE granum::core)

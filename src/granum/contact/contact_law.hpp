@@ -64,13 +64,13 @@ void prepare_pair(const ContactLawConfig& cfg, state::PairParams& p);
 template <class Normal, class Tangential, class Rolling>
 struct Law {
   // Force and torques on a touching pair (g.delta > 0); h is updated. No exception, no allocation.
-  static ContactForce evaluate(const ContactGeometry& g, const state::PairParams& p, ContactHistory& h,
+  GRANUM_INLINE static ContactForce evaluate(const ContactGeometry& g, const state::PairParams& p, ContactHistory& h,
                                real_t dt) {
     const NormalResult nr = Normal::evaluate(g, p);
     const real_t v_n = dot(g.v_rel, g.n);
     const real_t f_n = nr.f_el - p.gamma * std::sqrt(g.m_eff * nr.s_n) * v_n;
     const Vec3 v_t = g.v_rel - v_n * g.n;
-    const real_t k_t = Tangential::stiffness(nr.s_n, g, p);
+    const real_t k_t = Tangential::stiffness(nr, g, p);
     rotate_into_plane(h.xi, g.n);
     const Vec3 f_t =
         coulomb_spring_dashpot(h.xi, v_t, k_t, p.gamma * std::sqrt(g.m_eff * k_t), std::fabs(f_n), p.mu, dt);

@@ -21,7 +21,9 @@ struct ContactGeometry {
   real_t r_min = 0;    // min(R_i, R_j) [m], for a linear stiffness derived from E
   real_t length = 0;   // R_i + R_j (wall: R_i) [m], same use
   real_t inv_inertia_sum = 0;  // 1/I_i + 1/I_j [1/(kg m^2)]; rolling torque limiter
-  real_t inertia_roll = 0;     // rolling inertia of the pair [kg m^2], epsd dashpot
+  real_t m_i = 0, m_j = 0;     // masses [kg]; m_j = 0 stands for a wall (infinite)
+  real_t r_i = 0, r_j = 0;     // radii [m]
+  real_t inv_inertia_i = 0, inv_inertia_j = 0;  // [1/(kg m^2)]
   Vec3 v_rel;          // relative velocity of the contact point, i minus j [m/s]
   Vec3 w_rel;          // omega_i - omega_j [rad/s]
 };
@@ -44,14 +46,15 @@ struct ContactForce {
 struct NormalResult {
   real_t f_el;  // elastic normal force [N]
   real_t s_n;   // normal contact stiffness dF/d delta [N/m], read by damping and rolling
+  real_t a;     // Hertz contact radius sqrt(R* delta) [m], shared with Mindlin
 };
 
 // Geometry for particle-particle contact; d = x_i - x_j (minimum image), dist = |d| > 0.
-inline ContactGeometry pair_geometry(const Vec3& d, real_t dist, real_t r_i, real_t r_j, real_t m_i,
+GRANUM_INLINE ContactGeometry pair_geometry(const Vec3& d, real_t dist, real_t r_i, real_t r_j, real_t m_i,
                                      real_t m_j, real_t inv_inertia_i, real_t inv_inertia_j,
                                      const Vec3& v_i, const Vec3& v_j, const Vec3& w_i, const Vec3& w_j) {
   ContactGeometry g;
-  g.n = d / dist;
+  g.n = d * (1.0 / dist);
   g.delta = r_i + r_j - dist;
   g.r_eff = r_i * r_j / (r_i + r_j);
   g.m_eff = m_i * m_j / (m_i + m_j);
@@ -60,9 +63,8 @@ inline ContactGeometry pair_geometry(const Vec3& d, real_t dist, real_t r_i, rea
   g.r_min = r_i < r_j ? r_i : r_j;
   g.length = r_i + r_j;
   g.inv_inertia_sum = inv_inertia_i + inv_inertia_j;
-  const real_t ii = 1.0 / inv_inertia_i + m_i * r_i * r_i;
-  const real_t ij = 1.0 / inv_inertia_j + m_j * r_j * r_j;
-  g.inertia_roll = ii * ij / (ii + ij);
+  g.m_i = m_i; g.m_j = m_j; g.r_i = r_i; g.r_j = r_j;
+  g.inv_inertia_i = inv_inertia_i; g.inv_inertia_j = inv_inertia_j;
   g.v_rel = (v_i - v_j) - cross(g.lever_i * w_i + g.lever_j * w_j, g.n);
   g.w_rel = w_i - w_j;
   return g;
@@ -70,7 +72,7 @@ inline ContactGeometry pair_geometry(const Vec3& d, real_t dist, real_t r_i, rea
 
 // Geometry for a particle touching a wall; n points from the wall into the particle, delta > 0,
 // v_w is the wall's velocity at the contact point.
-inline ContactGeometry wall_geometry(const Vec3& n, real_t delta, real_t r_i, real_t m_i, real_t inv_inertia_i,
+GRANUM_INLINE ContactGeometry wall_geometry(const Vec3& n, real_t delta, real_t r_i, real_t m_i, real_t inv_inertia_i,
                                      const Vec3& v_i, const Vec3& w_i, const Vec3& v_w) {
   ContactGeometry g;
   g.n = n;
@@ -82,7 +84,7 @@ inline ContactGeometry wall_geometry(const Vec3& n, real_t delta, real_t r_i, re
   g.r_min = r_i;
   g.length = r_i;
   g.inv_inertia_sum = inv_inertia_i;
-  g.inertia_roll = 1.0 / inv_inertia_i + m_i * r_i * r_i;
+  g.m_i = m_i; g.r_i = r_i; g.inv_inertia_i = inv_inertia_i;
   g.v_rel = (v_i - v_w) - cross(g.lever_i * w_i, n);
   g.w_rel = w_i;
   return g;

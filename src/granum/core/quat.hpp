@@ -19,14 +19,24 @@ constexpr Quat operator*(const Quat& a, const Quat& b) {
 // q(t+dt) = exp(dt omega / 2) q(t): the exact rotation for constant omega over the step, in the
 // space frame. Renormalised so that round-off does not accumulate over millions of steps.
 inline Quat rotate_by(const Quat& q, const Vec3& omega, real_t dt) {
-  const real_t w = norm(omega);
-  const real_t half = 0.5 * w * dt;
-  if (half == 0) return q;
-  const real_t s = std::sin(half) / w;
-  const Quat r{std::cos(half), omega.x * s, omega.y * s, omega.z * s};
+  const real_t w2 = norm2(omega);
+  const real_t h2 = 0.25 * w2 * dt * dt;  // (half angle)^2
+  if (h2 == 0) return q;
+  real_t c, s;  // cos(half), sin(half) / |omega|
+  if (h2 < 1e-6) {
+    // Taylor series; the first omitted terms are below 1e-19 for half angles under 1e-3 rad,
+    // and this avoids a sincos call per grain per step.
+    c = 1.0 - 0.5 * h2 + h2 * h2 / 24.0;
+    s = 0.5 * dt * (1.0 - h2 / 6.0 + h2 * h2 / 120.0);
+  } else {
+    const real_t w = std::sqrt(w2);
+    c = std::cos(0.5 * w * dt);
+    s = std::sin(0.5 * w * dt) / w;
+  }
+  const Quat r{c, omega.x * s, omega.y * s, omega.z * s};
   Quat out = r * q;
-  const real_t n = std::sqrt(out.w * out.w + out.x * out.x + out.y * out.y + out.z * out.z);
-  out.w /= n; out.x /= n; out.y /= n; out.z /= n;
+  const real_t inv = 1.0 / std::sqrt(out.w * out.w + out.x * out.x + out.y * out.y + out.z * out.z);
+  out.w *= inv; out.x *= inv; out.y *= inv; out.z *= inv;
   return out;
 }
 

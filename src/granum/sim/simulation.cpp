@@ -71,17 +71,8 @@ void Simulation::step() {
   if (!prepared_) prepare();
   if (!forces_valid_) compute_forces();
   update_walls();   // prescribed or controlled wall motion over [t, t+dt]
-  first_half();     // half kick, drift, rotate, periodic wrap
-  const bool due = need_rebuild_ || [&] {
-    real_t maxd2 = 0;
-#pragma omp parallel for reduction(max : maxd2) schedule(static)
-    for (std::size_t k = 0; k < p_.n_owned(); ++k) maxd2 = std::max(maxd2, norm2(p_.x[k] - x_at_rebuild_[k]));
-    real_t maxw = 0;
-    for (std::size_t w = 0; w < walls_.size(); ++w) maxw = std::max(maxw, norm(walls_[w].displacement - wall_at_rebuild_[w]));
-    const real_t maxd = std::sqrt(maxd2);
-    return 2 * maxd > skin_ || maxd + maxw > skin_;
-  }();
-  if (due) rebuild();  // neighbour list and contact rows, history carried by id key
+  const real_t moved = first_half();  // half kick, drift, rotate, periodic wrap
+  if (neighbor_update_due(moved)) rebuild();  // neighbour list and rows, history kept by id key
   pair_forces();    // particle-particle rows
   wall_forces();    // particle-wall rows and wall totals
   gather();         // per-grain sums in fixed order, gravity, local damping
@@ -111,17 +102,31 @@ void Simulation::update_walls() {
   }
 }
 
-void Simulation::first_half() {
+real_t Simulation::first_half() {
   const real_t h = 0.5 * cfg_.dt, dt = cfg_.dt;
   const std::size_t n = p_.n_owned();
-#pragma omp parallel for schedule(static)
+  const bool track = x_at_rebuild_.size() == n && !need_rebuild_;
+  real_t maxd2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : maxd2)
   for (std::size_t k = 0; k < n; ++k) {
     p_.v[k] += (h * p_.inv_mass[k]) * p_.force[k];
     p_.omega[k] += (h * p_.inv_inertia[k]) * p_.torque[k];
     p_.x[k] += dt * p_.v[k];
     p_.q[k] = rotate_by(p_.q[k], p_.omega[k], dt);
     cfg_.domain.wrap(p_.x[k]);
+    // displacement since the last rebuild, minimum image (a wrapped grain has not moved by L)
+    if (track) maxd2 = std::max(maxd2, norm2(cfg_.domain.separation(x_at_rebuild_[k], p_.x[k])));
   }
+  return std::sqrt(maxd2);
+}
+
+bool Simulation::neighbor_update_due(real_t moved) const {
+  if (need_rebuild_ || x_at_rebuild_.size() != p_.n_owned()) return true;
+  real_t maxw = 0;
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    maxw = std::max(maxw, norm(walls_[w].displacement - wall_at_rebuild_[w]));
+  // pairs: both grains may move toward each other; walls: grain and wall
+  return 2 * moved > skin_ || moved + maxw > skin_;
 }
 
 void Simulation::second_half() {

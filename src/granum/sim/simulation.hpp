@@ -98,7 +98,8 @@ class Simulation {
   void prepare();
   void rebuild();
   void update_walls();
-  void first_half();
+  real_t first_half();  // returns the largest displacement since the last rebuild [m]
+  bool neighbor_update_due(real_t moved) const;
   void pair_forces();
   void wall_forces();
   void gather();

@@ -16,9 +16,9 @@ struct Hertz {
   static constexpr const char* name = "hertz";
   static constexpr real_t exponent = 1.5;
 
-  static NormalResult evaluate(const ContactGeometry& g, const state::PairParams& p) {
+  GRANUM_INLINE static NormalResult evaluate(const ContactGeometry& g, const state::PairParams& p) {
     const real_t a = std::sqrt(g.r_eff * g.delta);  // contact radius [m]
-    return {(4.0 / 3.0) * p.E_eff * a * g.delta, 2.0 * p.E_eff * a};
+    return {(4.0 / 3.0) * p.E_eff * a * g.delta, 2.0 * p.E_eff * a, a};
   }
 };
 

@@ -9,6 +9,8 @@
 // This file is the template for writing the next normal model: a value type, one inline
 // evaluate function, no state, no exception, no allocation.
 #pragma once
+#include <cmath>
+
 #include "granum/contact/geometry.hpp"
 #include "granum/state/material.hpp"
 
@@ -21,9 +23,9 @@ struct LinearSpring {
   static real_t stiffness(const ContactGeometry& g, const state::PairParams& p) {
     return p.k_n > 0 ? p.k_n : pi * g.r_min * g.r_min * p.E_lin / g.length;
   }
-  static NormalResult evaluate(const ContactGeometry& g, const state::PairParams& p) {
+  GRANUM_INLINE static NormalResult evaluate(const ContactGeometry& g, const state::PairParams& p) {
     const real_t k = stiffness(g, p);
-    return {k * g.delta, k};
+    return {k * g.delta, k, std::sqrt(g.r_eff * g.delta)};
   }
 };
 

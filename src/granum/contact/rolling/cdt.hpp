@@ -18,7 +18,7 @@ namespace granum::contact {
 
 struct CdtRolling {
   static constexpr const char* name = "cdt";
-  static Vec3 torque(const ContactGeometry& g, const state::PairParams& p, ContactHistory&,
+  GRANUM_INLINE static Vec3 torque(const ContactGeometry& g, const state::PairParams& p, ContactHistory&,
                      const NormalResult& nr, real_t, real_t dt) {
     const Vec3 w = g.w_rel - dot(g.w_rel, g.n) * g.n;
     const real_t wn = norm(w);

@@ -13,7 +13,7 @@
 
 namespace granum::contact {
 
-inline void rotate_into_plane(Vec3& xi, const Vec3& n) {
+GRANUM_INLINE void rotate_into_plane(Vec3& xi, const Vec3& n) {
   const real_t len2 = norm2(xi);
   if (len2 == 0) return;
   Vec3 t = xi - dot(xi, n) * n;
@@ -22,7 +22,7 @@ inline void rotate_into_plane(Vec3& xi, const Vec3& n) {
 }
 
 // Returns the tangential force on i; updates xi.
-inline Vec3 coulomb_spring_dashpot(Vec3& xi, const Vec3& v_t, real_t k_t, real_t c_t, real_t f_n_abs,
+GRANUM_INLINE Vec3 coulomb_spring_dashpot(Vec3& xi, const Vec3& v_t, real_t k_t, real_t c_t, real_t f_n_abs,
                                    real_t mu, real_t dt) {
   xi += v_t * dt;
   const Vec3 f_spring = -k_t * xi;

@@ -11,8 +11,8 @@ namespace granum::contact {
 
 struct LinearTangential {
   static constexpr const char* name = "linear";
-  static real_t stiffness(real_t k_n, const ContactGeometry&, const state::PairParams& p) {
-    return p.k_t > 0 ? p.k_t : k_n / p.kappa;
+  GRANUM_INLINE static real_t stiffness(const NormalResult& nr, const ContactGeometry&, const state::PairParams& p) {
+    return p.k_t > 0 ? p.k_t : nr.s_n / p.kappa;
   }
 };
 

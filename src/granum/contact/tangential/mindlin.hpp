@@ -14,8 +14,8 @@ namespace granum::contact {
 
 struct MindlinTangential {
   static constexpr const char* name = "mindlin";
-  static real_t stiffness(real_t, const ContactGeometry& g, const state::PairParams& p) {
-    return 8.0 * p.G_eff * std::sqrt(g.r_eff * g.delta);
+  GRANUM_INLINE static real_t stiffness(const NormalResult& nr, const ContactGeometry&, const state::PairParams& p) {
+    return 8.0 * p.G_eff * nr.a;  // nr.a = sqrt(R* delta)
   }
 };
 

@@ -1,0 +1,41 @@
+// Whole-step throughput: particle-timesteps per second and peak memory on the peers' lattice case.
+// Usage: bench_throughput 10k|100k [threads]   (1,000 warm-up steps, then 4,000 timed steps)
+#include <omp.h>
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <string>
+
+#include "lattice_case.hpp"
+
+static long rss_kb(const char* field) {  // from /proc/self/status: VmRSS or VmHWM
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind(field, 0) == 0) return std::stol(line.substr(std::strlen(field) + 1));
+  return 0;
+}
+
+int main(int argc, char** argv) {
+  const std::string size = argc > 1 ? argv[1] : "10k";
+  const int threads = argc > 2 ? std::stoi(argv[2]) : 1;
+  omp_set_num_threads(threads);
+  int nx = 25, ny = 25, nz = 16;
+  if (size == "100k") { nx = 50; ny = 50; nz = 40; }
+  const long base_kb = rss_kb("VmRSS:");
+  granum::sim::Simulation s = granum::bench::lattice_case(nx, ny, nz);
+  const auto n = static_cast<double>(s.particles().size());
+  s.run(1000);
+  const auto t0 = std::chrono::steady_clock::now();
+  s.run(4000);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const long peak_kb = rss_kb("VmHWM:");
+  std::printf("case %s  N %.0f  threads %d  timed steps 4000  loop %.3f s  particle-steps/s %.3e  "
+              "contacts/particle %.2f  rebuilds %lld  peak RSS %.1f MB  (%.0f B/particle above start)\n",
+              size.c_str(), n, threads, secs, n * 4000 / secs, 2.0 * static_cast<double>(s.contact_count()) / n,
+              static_cast<long long>(s.diagnostics().rebuilds), peak_kb / 1024.0, (peak_kb - base_kb) * 1024.0 / n);
+  return 0;
+}
