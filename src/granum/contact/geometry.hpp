@@ -56,8 +56,10 @@ GRANUM_INLINE ContactGeometry pair_geometry(const Vec3& d, real_t dist, real_t r
   ContactGeometry g;
   g.n = d * (1.0 / dist);
   g.delta = r_i + r_j - dist;
-  g.r_eff = r_i * r_j / (r_i + r_j);
-  g.m_eff = m_i * m_j / (m_i + m_j);
+  // R* and m* with one division: 1/((R_i + R_j)(m_i + m_j)) serves both
+  const real_t rs = r_i + r_j, ms = m_i + m_j, inv = 1.0 / (rs * ms);
+  g.r_eff = r_i * r_j * ms * inv;
+  g.m_eff = m_i * m_j * rs * inv;
   g.lever_i = r_i - 0.5 * g.delta;
   g.lever_j = r_j - 0.5 * g.delta;
   g.r_min = r_i < r_j ? r_i : r_j;

@@ -21,11 +21,12 @@ struct CdtRolling {
   GRANUM_INLINE static Vec3 torque(const ContactGeometry& g, const state::PairParams& p, ContactHistory&,
                      const NormalResult& nr, real_t, real_t dt) {
     const Vec3 w = g.w_rel - dot(g.w_rel, g.n) * g.n;
-    const real_t wn = norm(w);
-    if (wn == 0 || p.mu_roll == 0) return {};
-    real_t m = p.mu_roll * std::fabs(nr.f_el) * g.r_eff;
-    const real_t cap = wn / (g.inv_inertia_sum * dt);
-    if (m > cap) m = cap;
+    const real_t w2 = norm2(w);
+    if (w2 == 0 || p.mu_roll == 0) return {};
+    const real_t m = p.mu_roll * std::fabs(nr.f_el) * g.r_eff;
+    const real_t wn = std::sqrt(w2);
+    // capped: the torque that just stops omega_r in this step, -w / ((1/I_i + 1/I_j) dt)
+    if (m * g.inv_inertia_sum * dt > wn) return w * (-1.0 / (g.inv_inertia_sum * dt));
     return w * (-m / wn);
   }
 };

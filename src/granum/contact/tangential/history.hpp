@@ -4,8 +4,11 @@
 //   xi <- |xi| (xi - (xi.n) n) / |xi - (xi.n) n|   rotate into the tangent plane, length kept
 //   xi <- xi + v_t dt
 // and the Coulomb cap shared by all tangential models:
-//   F_t = -k_t xi - c_t v_t; if |k_t xi| > mu |F_n|: xi is shortened so that k_t |xi| = mu |F_n|
-//   and F_t = -k_t xi (gross sliding, the dashpot is off), as in LIGGGHTS and PFC.
+//   trial F_t = -k_t xi - c_t v_t; if |F_t| > mu |F_n| (spring and dashpot together): slip,
+//   F_t <- mu |F_n| F_t / |F_t| and xi <- -F_t / k_t, so that the spring alone carries the sliding
+//   force (the dashpot is inactive while sliding). Checking the spring alone would let the dashpot
+//   push |F_t| far above mu |F_n| early in a fast sliding contact (tests/verify/friction_test.cpp,
+//   oblique impact with e < 1: 10% too much tangential impulse).
 #pragma once
 #include <cmath>
 
@@ -16,24 +19,34 @@ namespace granum::contact {
 GRANUM_INLINE void rotate_into_plane(Vec3& xi, const Vec3& n) {
   const real_t len2 = norm2(xi);
   if (len2 == 0) return;
-  Vec3 t = xi - dot(xi, n) * n;
+  const real_t xn = dot(xi, n);
+  const Vec3 t = xi - xn * n;
+  // |xi| / |t| = (1 - eps)^(-1/2), eps = (xi.n)^2 / |xi|^2. The normal drifts little per step, so
+  // eps is tiny and the series 1 + eps/2 + 3 eps^2/8 (error below 1e-18 for eps < 1e-6) spares a
+  // square root and a division per contact.
+  const real_t eps2 = xn * xn;
+  if (eps2 < 1e-6 * len2) {
+    const real_t eps = eps2 / len2;
+    xi = t * (1.0 + eps * (0.5 + 0.375 * eps));
+    return;
+  }
   const real_t t2 = norm2(t);
   xi = t2 > 0 ? t * std::sqrt(len2 / t2) : Vec3{};
 }
 
 // Returns the tangential force on i; updates xi.
 GRANUM_INLINE Vec3 coulomb_spring_dashpot(Vec3& xi, const Vec3& v_t, real_t k_t, real_t c_t, real_t f_n_abs,
-                                   real_t mu, real_t dt) {
+                                          real_t mu, real_t dt) {
   xi += v_t * dt;
-  const Vec3 f_spring = -k_t * xi;
+  const Vec3 f = -k_t * xi - c_t * v_t;
   const real_t f_max = mu * f_n_abs;
-  const real_t fs2 = norm2(f_spring);
-  if (fs2 > f_max * f_max) {
-    const real_t scale = f_max / std::sqrt(fs2);
-    xi *= scale;
-    return f_spring * scale;
+  const real_t f2 = norm2(f);
+  if (f2 > f_max * f_max) {
+    const Vec3 f_slip = f * (f_max / std::sqrt(f2));
+    xi = k_t > 0 ? f_slip * (-1.0 / k_t) : Vec3{};
+    return f_slip;
   }
-  return f_spring - c_t * v_t;
+  return f;
 }
 
 }  // namespace granum::contact
