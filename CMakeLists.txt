@@ -29,6 +29,8 @@ add_library(granum_core
   src/granum/neighbor/neighbor_list.cpp
   src/granum/sim/simulation.cpp
   src/granum/sim/contact_forces.cpp
+  src/granum/generate/size_distribution.cpp
+  src/granum/generate/insertion.cpp
 )
 add_library(granum::core ALIAS granum_core)
 target_include_directories(granum_core PUBLIC src)
