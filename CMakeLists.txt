@@ -31,6 +31,9 @@ add_library(granum_core
   src/granum/sim/contact_forces.cpp
   src/granum/generate/size_distribution.cpp
   src/granum/generate/insertion.cpp
+  src/granum/measure/wall_load.cpp
+  src/granum/measure/oedometer.cpp
+  src/granum/protocol/pressure_servo.cpp
 )
 add_library(granum::core ALIAS granum_core)
 target_include_directories(granum_core PUBLIC src)

@@ -111,7 +111,7 @@ void CellList::build(const state::ParticleStore& p, const Domain& d, real_t skin
       out.i.resize(static_cast<std::size_t>(offset_[n]));
       out.j.resize(static_cast<std::size_t>(offset_[n]));
     }
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if(static_cast<long>(n) >= parallel_min_)
     for (std::size_t ii = 0; ii < n; ++ii) {
       const Vec3 xi = p.x[ii];
       const real_t ri = p.radius[ii];

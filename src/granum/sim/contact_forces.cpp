@@ -47,7 +47,7 @@ void Simulation::rebuild() {
   cells_.build(p_, cfg_.domain, skin_, candidates_);
   const std::size_t m = candidates_.size();
   pc_.resize(m);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if(static_cast<long>(m) >= cfg_.parallel_min)
   for (std::size_t r = 0; r < m; ++r) {
     const index_t i = candidates_.i[r], j = candidates_.j[r];
     pc_.i[r] = i;
@@ -58,7 +58,13 @@ void Simulation::rebuild() {
                                [](const PairKey& k, const std::pair<ident_t, ident_t>& v) {
                                  return k.a != v.first ? k.a < v.first : k.b < v.second;
                                });
-    if (it != old.end() && it->a == pc_.id_i[r] && it->b == pc_.id_j[r]) pc_.hist[r] = it->h;
+    // A carried row was touching at the last evaluation: mark it so, so that pair_forces() clears
+    // its history if the pair has separated since (else a stale history would wait in the row
+    // until the pair touched again, and the result would depend on the rebuild timing).
+    if (it != old.end() && it->a == pc_.id_i[r] && it->b == pc_.id_j[r]) {
+      pc_.hist[r] = it->h;
+      pc_.touching[r] = 1;
+    }
   }
 
   // Gather lists, each sorted by partner id.
@@ -76,7 +82,7 @@ void Simulation::rebuild() {
       pc_.refs[static_cast<std::size_t>(fill[static_cast<std::size_t>(pc_.j[r])]++)] = static_cast<std::int64_t>((r << 1) | 1);
     }
   }
-#pragma omp parallel for schedule(dynamic, 512)
+#pragma omp parallel for schedule(dynamic, 512) if(static_cast<long>(n) >= cfg_.parallel_min)
   for (std::size_t k = 0; k < n; ++k) {
     auto partner = [&](std::int64_t ref) {
       const std::size_t r = static_cast<std::size_t>(ref >> 1);
@@ -90,7 +96,7 @@ void Simulation::rebuild() {
   const std::size_t nw = walls_.size();
   wc_.start.assign(n + 1, 0);
   std::vector<std::uint64_t> mask(n, 0);  // up to 64 walls per grain row block
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if(static_cast<long>(n) >= cfg_.parallel_min)
   for (std::size_t k = 0; k < n; ++k) {
     std::uint64_t bits = 0;
     int cnt = 0;
@@ -103,7 +109,7 @@ void Simulation::rebuild() {
   }
   for (std::size_t k = 0; k < n; ++k) wc_.start[k + 1] += wc_.start[k];
   wc_.resize(static_cast<std::size_t>(wc_.start[n]));
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if(static_cast<long>(n) >= cfg_.parallel_min)
   for (std::size_t k = 0; k < n; ++k) {
     std::size_t r = static_cast<std::size_t>(wc_.start[k]);
     for (std::size_t w = 0; w < nw && w < 64; ++w) {
@@ -115,7 +121,10 @@ void Simulation::rebuild() {
                                  [](const WallKey& key, const std::pair<ident_t, int>& v) {
                                    return key.a != v.first ? key.a < v.first : key.w < v.second;
                                  });
-      if (it != old_w.end() && it->a == p_.id[k] && it->w == static_cast<int>(w)) wc_.hist[r] = it->h;
+      if (it != old_w.end() && it->a == p_.id[k] && it->w == static_cast<int>(w)) {
+        wc_.hist[r] = it->h;
+        wc_.touching[r] = 1;  // as for pair rows above
+      }
       ++r;
     }
   }
@@ -140,7 +149,7 @@ void Simulation::pair_forces() {
   const Domain dom = cfg_.domain;
   real_t max_ratio = 0;
   contact::dispatch(cfg_.law, [&]<class Law>() {
-#pragma omp parallel for schedule(static) reduction(max : max_ratio)
+#pragma omp parallel for schedule(static) reduction(max : max_ratio) if(static_cast<long>(m) >= cfg_.parallel_min)
     for (std::size_t r = 0; r < m; ++r) {
       const auto i = static_cast<std::size_t>(pc_.i[r]), j = static_cast<std::size_t>(pc_.j[r]);
       const Vec3 d = dom.separation(p_.x[j], p_.x[i]);  // x_i - x_j
@@ -182,7 +191,7 @@ void Simulation::wall_forces() {
   const real_t dt = cfg_.dt;
   real_t max_ratio = diag_.max_overlap_ratio;
   contact::dispatch(cfg_.law, [&]<class Law>() {
-#pragma omp parallel for schedule(static) reduction(max : max_ratio)
+#pragma omp parallel for schedule(static) reduction(max : max_ratio) if(static_cast<long>(m) >= cfg_.parallel_min)
     for (std::size_t r = 0; r < m; ++r) {
       const auto k = static_cast<std::size_t>(wc_.p[r]);
       const auto& wall = walls_[static_cast<std::size_t>(wc_.w[r])];
@@ -236,7 +245,7 @@ void Simulation::gather() {
   const std::size_t n = p_.n_owned();
   const Vec3 g = cfg_.gravity;
   const real_t alpha = cfg_.local_damping;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if(static_cast<long>(n) >= cfg_.parallel_min)
   for (std::size_t k = 0; k < n; ++k) {
     Vec3 f = p_.mass[k] * g, t{};
     int c = 0;

@@ -15,6 +15,7 @@ namespace granum::sim {
 Simulation::Simulation(state::MaterialTable materials, SimulationConfig cfg)
     : materials_(std::move(materials)), cfg_(std::move(cfg)) {
   if (!(cfg_.dt > 0)) throw std::invalid_argument("time step must be > 0");
+  cells_.set_parallel_min(cfg_.parallel_min);
 }
 
 int Simulation::add_wall(const walls::Wall& w) {
@@ -107,7 +108,7 @@ real_t Simulation::first_half() {
   const std::size_t n = p_.n_owned();
   const bool track = x_at_rebuild_.size() == n && !need_rebuild_;
   real_t maxd2 = 0;
-#pragma omp parallel for schedule(static) reduction(max : maxd2)
+#pragma omp parallel for schedule(static) reduction(max : maxd2) if(static_cast<long>(n) >= cfg_.parallel_min)
   for (std::size_t k = 0; k < n; ++k) {
     p_.v[k] += (h * p_.inv_mass[k]) * p_.force[k];
     p_.omega[k] += (h * p_.inv_inertia[k]) * p_.torque[k];
@@ -134,7 +135,7 @@ void Simulation::second_half() {
   const std::size_t n = p_.n_owned();
   real_t vmax2 = 0;
   int bad = 0;
-#pragma omp parallel for schedule(static) reduction(max : vmax2) reduction(| : bad)
+#pragma omp parallel for schedule(static) reduction(max : vmax2) reduction(| : bad) if(static_cast<long>(n) >= cfg_.parallel_min)
   for (std::size_t k = 0; k < n; ++k) {
     p_.v[k] += (h * p_.inv_mass[k]) * p_.force[k];
     p_.omega[k] += (h * p_.inv_inertia[k]) * p_.torque[k];
@@ -233,6 +234,8 @@ real_t Simulation::coordination_number() const {
 }
 
 std::vector<Simulation::SavedPairHistory> Simulation::saved_pair_history() const {
+  // restored but not yet stepped: the contact rows are not built yet, the history waits here
+  if (!pending_pairs_.empty() || !pending_walls_.empty()) return pending_pairs_;
   std::vector<SavedPairHistory> out;
   for (std::size_t r = 0; r < pc_.size(); ++r)
     if (pc_.touching[r]) out.push_back({pc_.id_i[r], pc_.id_j[r], pc_.hist[r]});
@@ -241,6 +244,7 @@ std::vector<Simulation::SavedPairHistory> Simulation::saved_pair_history() const
 }
 
 std::vector<Simulation::SavedWallHistory> Simulation::saved_wall_history() const {
+  if (!pending_pairs_.empty() || !pending_walls_.empty()) return pending_walls_;  // as above
   std::vector<SavedWallHistory> out;
   for (std::size_t r = 0; r < wc_.size(); ++r)
     if (wc_.touching[r]) out.push_back({wc_.id[r], wc_.w[r], wc_.hist[r]});

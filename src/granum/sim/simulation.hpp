@@ -24,6 +24,10 @@ struct SimulationConfig {
   real_t max_overlap = 0.1;      // blow-up when delta / min(R_i, R_j) exceeds this [-]
   real_t max_step_travel = 0.1;  // blow-up when |v| dt exceeds this fraction of R_min [-]
   int reorder_every = 20;        // sort the store by cell every this many rebuilds (0: never)
+  // Loops over fewer items run on one thread: an OpenMP fork/join costs microseconds (far more on
+  // a loaded machine), more than the work of a few thousand grains. Tests of thread-count
+  // independence set 0.
+  long parallel_min = 4096;
 };
 
 struct Diagnostics {

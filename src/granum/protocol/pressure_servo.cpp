@@ -1,0 +1,46 @@
+#include "granum/protocol/pressure_servo.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "granum/measure/wall_load.hpp"
+
+namespace granum::protocol {
+
+WallStiffness wall_contact_stiffness(const sim::Simulation& s, int wall) {
+  const auto& wc = s.wall_contacts();
+  const auto& p = s.particles();
+  const auto& w = s.walls()[static_cast<std::size_t>(wall)];
+  WallStiffness out;
+  for (std::int64_t ref : wc.by_wall_id) {
+    const auto r = static_cast<std::size_t>(ref);
+    if (wc.w[r] != wall || !wc.touching[r]) continue;
+    const auto slot = static_cast<std::size_t>(wc.p[r]);
+    const auto& pp = s.pair(w.material, p.material[slot]);
+    contact::ContactGeometry g;
+    g.delta = wc.overlap[r];
+    g.r_eff = p.radius[slot];
+    g.r_min = p.radius[slot];
+    g.length = p.radius[slot];
+    const contact::NormalResult nr = s.config().law.normal == contact::NormalKind::hertz
+                                         ? contact::Hertz::evaluate(g, pp)
+                                         : contact::LinearSpring::evaluate(g, pp);
+    out.k += nr.s_n;
+    out.c += pp.gamma * std::sqrt(p.mass[slot] * nr.s_n);
+  }
+  return out;
+}
+
+real_t PressureServo::update(sim::Simulation& s, real_t sigma_target) {
+  auto& w = s.walls()[static_cast<std::size_t>(c_.wall)];
+  const real_t sigma = measure::wall_load(s, c_.wall).normal / c_.area;
+  const WallStiffness ks = wall_contact_stiffness(s, c_.wall);
+  real_t v = c_.v_max;
+  if (ks.k > 0) v = c_.alpha * c_.area / (ks.k * s.dt() + ks.c) * (sigma_target - sigma);
+  v = std::clamp(v, -c_.v_max, c_.v_max);
+  w.motion.kind = walls::MotionKind::controlled;
+  w.motion.velocity = w.normal * v;
+  return sigma;
+}
+
+}  // namespace granum::protocol

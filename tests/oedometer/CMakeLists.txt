@@ -1,0 +1,1 @@
+granum_test(verify_oedometer_lattice verify lattice_test.cpp)
