@@ -1,1 +1,2 @@
 granum_test(verify_oedometer_lattice verify lattice_test.cpp)
+granum_test(verify_packing verify packing_test.cpp)
