@@ -31,6 +31,7 @@ add_library(granum_core
   src/granum/sim/contact_forces.cpp
   src/granum/generate/size_distribution.cpp
   src/granum/generate/insertion.cpp
+  src/granum/generate/pour.cpp
   src/granum/measure/wall_load.cpp
   src/granum/measure/oedometer.cpp
   src/granum/protocol/pressure_servo.cpp
