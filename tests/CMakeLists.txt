@@ -7,7 +7,9 @@ function(granum_test name label)
   target_link_libraries(${name} PRIVATE granum::core GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES LABELS ${label} ENVIRONMENT "OMP_NUM_THREADS=2")
+  # Idle OpenMP threads sleep instead of spinning: on a loaded 2-core machine spinning threads made
+  # small runs 5-10x slower. No effect on results.
+  set_tests_properties(${name} PROPERTIES LABELS ${label} ENVIRONMENT "OMP_NUM_THREADS=2;OMP_WAIT_POLICY=passive")
 endfunction()
 
 granum_test(unit_core unit unit/core_test.cpp)

@@ -1,1 +1,6 @@
 granum_test(verify_impact verify impact_test.cpp)
+granum_test(verify_restitution verify restitution_test.cpp)
+granum_test(verify_friction verify friction_test.cpp)
+granum_test(unit_pair_symmetry unit pair_symmetry_test.cpp)
+granum_test(verify_wall_limit verify wall_limit_test.cpp)
+granum_test(verify_thread_count verify thread_count_test.cpp)

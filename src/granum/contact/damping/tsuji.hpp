@@ -6,7 +6,8 @@
 // self-similar: with s = delta/X, tau = t/T (X = v0 T, T^2 = m* / (K X^(p-1))) it reads
 //   s'' = -s^p - gamma sqrt(p) s^((p-1)/2) s',   s(0) = 0, s'(0) = 1,
 // and the restitution -s'(tau_end) depends on gamma alone: the damping is speed-independent. granum
-// solves this ODE (RK4) and inverts e(gamma) by bisection once per material pair, so the measured
+// solves this ODE (RK4 in three smooth pieces, tsuji.cpp; e to about 1e-12) and inverts e(gamma) by
+// regula falsi once per material pair (a few ms), so the measured
 // restitution equals the input e for p = 1.5 (Hertz) as well as for p = 1 (linear, where it
 // reduces to `viscous`). Parameters: e_n [-]. History: none.
 #pragma once
@@ -17,7 +18,7 @@ namespace granum::contact {
 // Restitution of a head-on impact for the dimensionless damping gamma and force exponent p.
 real_t tsuji_restitution(real_t gamma, real_t p);
 
-// gamma such that tsuji_restitution(gamma, p) == e (to 1e-10 relative in gamma).
+// gamma such that tsuji_restitution(gamma, p) == e (to 1e-12 relative in gamma, or |e(gamma) - e| < 1e-14).
 real_t tsuji_gamma(real_t e, real_t p);
 
 }  // namespace granum::contact
