@@ -34,6 +34,8 @@ add_library(granum_core
   src/granum/generate/pour.cpp
   src/granum/measure/wall_load.cpp
   src/granum/measure/oedometer.cpp
+  src/granum/measure/oedometer_analysis.cpp
+  src/granum/measure/tracking.cpp
   src/granum/protocol/pressure_servo.cpp
 )
 add_library(granum::core ALIAS granum_core)

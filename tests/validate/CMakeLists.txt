@@ -1,0 +1,1 @@
+# long validation runs (label validate), kept out of make test
