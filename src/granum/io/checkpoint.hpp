@@ -32,7 +32,11 @@ void write_checkpoint(const std::filesystem::path& path, const sim::Simulation& 
 CheckpointMeta read_checkpoint_meta(const std::filesystem::path& path);
 
 // Restores the dynamic state into a Simulation freshly built from the same case (same materials,
-// same walls in the same order). Throws granum::FileFormatError when they do not match.
+// contact law, walls in the same order). Throws granum::FileFormatError when they do not match.
+// Grains already in `sim` are removed first. Restored: grains (with the forces of the last step,
+// which the first step after the restore starts from), next free id, walls' geometry, motion
+// (kind, current velocity, table), velocity, displacement, force, torque, contacts, the contact
+// histories, time, step, dt and gravity. Call no compute_forces() afterwards: step() directly.
 void restore_checkpoint(const std::filesystem::path& path, sim::Simulation& sim);
 
 }  // namespace granum::io

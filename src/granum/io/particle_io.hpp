@@ -4,7 +4,9 @@
 //   id,radius,material,x,y,z,vx,vy,vz[,wx,wy,wz]
 //   id [-] (-1: assign), radius [m], material (name), x y z [m], vx vy vz [m/s], wx wy wz [rad/s]
 // LIGGGHTS/LAMMPS text dump (`dump custom ... id type x y z vx vy vz radius`, any column order,
-// the last timestep in the file): type k maps to the k-th material given by the caller.
+// the last timestep in the file): type k maps to the k-th material given by the caller, LAMMPS
+// id k (ids start at 1) to granum id k - 1. `diameter`, `xu yu zu` and `omegax omegay omegaz` are
+// also read. The writer writes `id type x y z vx vy vz omegax omegay omegaz radius` the same way.
 #pragma once
 #include <filesystem>
 #include <string>

@@ -2,6 +2,9 @@
 // contact network as lines (.vtp), and .pvd indexes with the frame times. Every file is written
 // atomically. Point data of the grains: id, radius [m], material, velocity [m/s],
 // angular_velocity [rad/s], force [N], torque [N m], contacts [-], orientation (quaternion w x y z).
+// Walls' cell data: wall (index), force [N], velocity [m/s], displacement [m]. Contacts' cell data:
+// normal_force [N], tangential_force [N], overlap [m], id_i, id_j. Field data of every file:
+// TimeValue [s], step. docs/output.md describes them all.
 #pragma once
 #include <filesystem>
 #include <string>
