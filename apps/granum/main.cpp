@@ -1,3 +1,62 @@
-// The granum command line; filled in by the program work.
+// The granum command line (docs/cli.md): run, check, restart, plot, --version.
+// Parsing only; the subcommands live in granum/app/commands.hpp and return the exit status.
 #include <cstdio>
-int main() { std::puts("granum " GRANUM_VERSION); return 0; }
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "granum/app/commands.hpp"
+
+int main(int argc, char** argv) {
+  using namespace granum::app;
+  CLI::App app{"granum " GRANUM_VERSION " - discrete element method for granular materials", "granum"};
+  app.set_version_flag("--version", "granum " GRANUM_VERSION);
+  app.require_subcommand(1);
+
+  RunArgs a;
+  for (int k = 0; k < argc; ++k) a.command_line += (k ? " " : "") + std::string(argv[k]);
+  std::uint64_t seed = 0;
+
+  auto* run = app.add_subcommand("run", "run a case file: its stages in order, outputs in --out DIR");
+  run->add_option("CASE", a.case_path, "case file (TOML)")->required();
+  run->add_option("--out,-o", a.out, "output folder (default: [output] dir, else runs/<case name>)");
+  run->add_option("--threads,-j", a.threads, "OpenMP threads (default: [simulation] threads, else all)")->check(CLI::Range(1, 4096));
+  auto* seed_opt = run->add_option("--seed", seed, "random seed (replaces [simulation] seed)");
+  run->add_option("--set", a.sets, "KEY=VALUE: change a case value, e.g. --set simulation.dt=1e-7 (repeatable)");
+  run->add_flag("--quiet,-q", a.quiet, "no progress line");
+
+  auto* check = app.add_subcommand("check", "validate a case file and print N, mass, Rayleigh step, dt and run-time estimates");
+  check->add_option("CASE", a.case_path, "case file (TOML)")->required();
+  check->add_option("--set", a.sets, "KEY=VALUE, as for run");
+  check->add_option("--threads,-j", a.threads, "OpenMP threads for the speed estimate")->check(CLI::Range(1, 4096));
+  auto* check_seed = check->add_option("--seed", seed, "random seed");
+
+  auto* restart = app.add_subcommand("restart", "continue a run from a checkpoint (bitwise as if never stopped)");
+  restart->add_option("CHECKPOINT", a.case_path, "checkpoint file, or a run folder (its newest checkpoint)")->required();
+  restart->add_option("--out,-o", a.out, "output folder (default: the run's own)");
+  restart->add_option("--threads,-j", a.threads, "OpenMP threads")->check(CLI::Range(1, 4096));
+  restart->add_flag("--quiet,-q", a.quiet, "no progress line");
+
+  std::string plot_dir;
+  auto* plot = app.add_subcommand("plot", "plot a run's series.csv with scripts/granum_plot.py (python3, matplotlib)");
+  plot->add_option("RUN_DIR", plot_dir, "run folder")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return exit_input;
+  }
+  if (*seed_opt || *check_seed) a.seed = seed;
+  if (*run) return cmd_run(a);
+  if (*check) return cmd_check(a);
+  if (*restart) return cmd_restart(a);
+  if (*plot) return cmd_plot(plot_dir);
+  return exit_input;
+}

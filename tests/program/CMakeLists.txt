@@ -1,1 +1,25 @@
 # program tests (case files, bad-input corpus, stages, CLI)
+granum_test(program_case_parser unit case_parser_test.cpp)
+target_link_libraries(program_case_parser PRIVATE granum::app)
+target_compile_definitions(program_case_parser PRIVATE GRANUM_PROGRAM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+granum_test(program_runner unit runner_test.cpp)
+target_link_libraries(program_runner PRIVATE granum::app)
+target_compile_definitions(program_runner PRIVATE GRANUM_PROGRAM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+# `granum check` on every malformed case in bad/: exit status 2 and the expected message
+add_test(NAME program_bad_inputs
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_corpus.sh $<TARGET_FILE:granum> ${CMAKE_CURRENT_SOURCE_DIR}/bad)
+set_tests_properties(program_bad_inputs PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=2")
+
+# kill -9 between checkpoints, restart, compare bitwise with an uninterrupted run
+add_test(NAME program_restart
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.sh $<TARGET_FILE:granum> ${CMAKE_CURRENT_SOURCE_DIR}/cases/restart.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/restart_work)
+set_tests_properties(program_restart PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 600)
+
+# the examples run and write their outputs (Chung & Ooi within 1 % of Hertz theory)
+add_test(NAME program_examples
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_examples.sh $<TARGET_FILE:granum> ${PROJECT_SOURCE_DIR}/examples
+                 ${CMAKE_CURRENT_BINARY_DIR}/examples_work)
+set_tests_properties(program_examples PROPERTIES LABELS example ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 900)

@@ -1,6 +1,17 @@
 # The program's library: case files, stages, runner, outputs (owned by the program work).
 add_library(granum_app
-  placeholder.cpp
+  toml_reader.cpp
+  case_parser.cpp
+  particle_insertion.cpp
+  case_builder.cpp
+  csv_log.cpp
+  progress.cpp
+  runner_state.cpp
+  run_report.cpp
+  runner.cpp
+  commands.cpp
 )
 add_library(granum::app ALIAS granum_app)
 target_link_libraries(granum_app PUBLIC granum::io tomlplusplus::tomlplusplus fmt::fmt)
+# `granum plot` falls back to the source tree's scripts/granum_plot.py
+target_compile_definitions(granum_app PRIVATE GRANUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

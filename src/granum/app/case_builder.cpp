@@ -1,0 +1,266 @@
+#include "granum/app/case_builder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "granum/app/particle_insertion.hpp"
+#include "granum/core/error.hpp"
+#include "granum/integrate/time_step.hpp"
+#include "granum/io/particle_io.hpp"
+
+namespace granum::app {
+
+std::vector<walls::Wall> make_walls(const WallSpec& s, int material) {
+  std::vector<walls::Wall> out;
+  walls::Wall w;
+  w.material = material;
+  w.motion = s.motion.motion;
+  if (s.type == "box") {
+    const char* faces[6] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
+    for (int f = 0; f < 6; ++f) {
+      if (std::find(s.open.begin(), s.open.end(), faces[f]) != s.open.end()) continue;
+      const int a = f / 2;
+      const bool hi = f % 2;
+      walls::Wall p = w;
+      p.name = s.name + "_" + faces[f];
+      p.kind = walls::WallKind::plane;
+      p.point = hi ? s.hi : s.lo;
+      p.normal = Vec3{};
+      p.normal[a] = hi ? -1 : 1;  // into the box
+      out.push_back(p);
+    }
+    return out;
+  }
+  w.name = s.name;
+  w.kind = s.type == "plane" ? walls::WallKind::plane : s.type == "disk" ? walls::WallKind::disk : walls::WallKind::cylinder;
+  w.point = s.point;
+  w.normal = s.normal;
+  w.radius = s.radius;
+  w.length = s.length;
+  out.push_back(w);
+  return out;
+}
+
+namespace {
+
+int material_index(const CaseConfig& c, const std::string& name) {
+  for (std::size_t k = 0; k < c.materials.size(); ++k)
+    if (c.materials[k].m.name == name) return static_cast<int>(k);
+  return -1;
+}
+
+Domain check_box(const CaseConfig& c) {
+  if (c.has_domain) return c.domain;
+  Domain d;
+  d.lo = Vec3{-1e300, -1e300, -1e300};
+  d.hi = Vec3{1e300, 1e300, 1e300};
+  return d;
+}
+
+std::vector<io::ImportedParticle> import(const CaseConfig& c, const ParticleSourceSpec& s) {
+  std::vector<io::ImportedParticle> ps;
+  try {
+    ps = s.kind == SourceKind::file ? io::read_particles_csv(s.path) : io::read_liggghts_dump(s.path);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}\n  (imported by the [[particles]] block at {})", e.what(), s.where));
+  } catch (const std::exception& e) {
+    throw InputError(fmt::format("{}: cannot import particles from '{}': {}", s.where, s.path, e.what()));
+  }
+  if (ps.empty()) throw InputError(fmt::format("{}: '{}' holds no particles", s.where, s.path));
+  for (auto& p : ps) {
+    if (s.kind == SourceKind::file) {
+      const int m = material_index(c, p.material_name);
+      if (m < 0) {
+        std::string all;
+        for (const auto& mm : c.materials) all += (all.empty() ? "" : ", ") + mm.m.name;
+        throw InputError(fmt::format("{}:{}: material '{}' is not defined in the case (defined: {})", s.path, p.line, p.material_name, all));
+      }
+      p.init.material = m;
+    } else {
+      const int type = p.init.material + 1;
+      if (type < 1 || type > static_cast<int>(s.types.size()))
+        throw InputError(fmt::format("{}:{}: atom type {} has no material; the [[particles]] block at {} maps types 1..{} (types = [...])",
+                                     s.path, p.line, type, s.where, s.types.size()));
+      p.init.material = material_index(c, s.types[static_cast<std::size_t>(type - 1)]);
+    }
+    if (c.materials[static_cast<std::size_t>(p.init.material)].m.rigid)
+      throw InputError(fmt::format("{}:{}: grain of rigid material '{}'; a rigid material is for walls only", s.path, p.line,
+                                   c.materials[static_cast<std::size_t>(p.init.material)].m.name));
+  }
+  const std::string rep = io::check_imported(ps, check_box(c), s.overlap_tolerance);
+  if (!rep.empty())
+    throw InputError(fmt::format("{}: the particles imported from '{}' are not a valid start:\n{}(overlap_tolerance = {:g}; fix the file, or "
+                                 "use a random insertion and let the grains settle)",
+                                 s.where, s.path, rep, s.overlap_tolerance));
+  return ps;
+}
+
+// Grains that lie in a wall leave the wall no room: an error naming both.
+void check_room(const CaseConfig& c, const ParticleSourceSpec& s, const std::vector<state::ParticleInit>& ps,
+                const sim::Simulation& sim, const std::vector<int>& wall_spec) {
+  for (std::size_t w = 0; w < sim.walls().size(); ++w) {
+    const walls::Wall& wall = sim.walls()[w];
+    std::int64_t bad = 0;
+    std::size_t first = 0;
+    real_t worst = 0;
+    for (std::size_t k = 0; k < ps.size(); ++k) {
+      Vec3 n;
+      const real_t g = wall.gap(ps[k].x, ps[k].radius, n);
+      if (g < -1e-9 * ps[k].radius) {
+        if (bad == 0 || g < worst) { first = k; worst = g; }
+        ++bad;
+      }
+    }
+    if (!bad) continue;
+    const auto& p = ps[first];
+    const WallSpec& ws = c.walls[static_cast<std::size_t>(wall_spec[w])];
+    throw InputError(fmt::format(
+        "{}: {} of {} grains of this [[particles]] block lie in wall '{}' ({}, {}), which leaves them no room; the worst, centre "
+        "({:.6g}, {:.6g}, {:.6g}) m with radius {:.4g} m, is {:.4g} m into it. Move the grains or the wall (a plane's normal points "
+        "into the space the grains may occupy; a cylinder holds grains inside its radius)",
+        s.where, bad, ps.size(), wall.name, ws.type, ws.where, p.x.x, p.x.y, p.x.z, p.radius, -worst));
+  }
+  if (c.has_domain) {
+    for (const auto& p : ps)
+      for (int a = 0; a < 3; ++a) {
+        const bool out = c.domain.periodic[a] ? (p.x[a] < c.domain.lo[a] || p.x[a] >= c.domain.hi[a])
+                                              : (p.x[a] - p.radius < c.domain.lo[a] || p.x[a] + p.radius > c.domain.hi[a]);
+        if (out)
+          throw InputError(fmt::format("{}: a grain at ({:.6g}, {:.6g}, {:.6g}) m, radius {:.4g} m, is outside [domain] lo..hi along {}",
+                                       s.where, p.x.x, p.x.y, p.x.z, p.radius, "xyz"[a]));
+      }
+  }
+}
+
+std::vector<int> wall_spec_of(const CaseConfig& c, const sim::Simulation& sim) {
+  std::vector<int> out;
+  for (std::size_t k = 0; k < c.walls.size(); ++k) {
+    const std::size_t n = make_walls(c.walls[k], 0).size();
+    for (std::size_t j = 0; j < n; ++j) out.push_back(static_cast<int>(k));
+  }
+  out.resize(sim.walls().size(), 0);
+  return out;
+}
+
+// Rayleigh step of the smallest grain of a source [s].
+real_t source_rayleigh(const CaseConfig& c, const ParticleSourceSpec& s) {
+  auto step = [&](real_t r, int m) {
+    const state::Material& mm = c.materials[static_cast<std::size_t>(m)].m;
+    return integrate::rayleigh_step(r, mm.density, mm.shear_modulus(), mm.nu);
+  };
+  if (s.kind == SourceKind::lattice || s.kind == SourceKind::random) return step(s.r_min, material_index(c, s.material));
+  real_t best = std::numeric_limits<real_t>::max();
+  for (const auto& p : import(c, s)) best = std::min(best, step(p.init.radius, p.init.material));
+  return best;
+}
+
+void add_walls(const CaseConfig& c, BuiltCase& b) {
+  for (std::size_t k = 0; k < c.walls.size(); ++k) {
+    for (const auto& w : make_walls(c.walls[k], material_index(c, c.walls[k].material))) {
+      const int idx = b.sim->add_wall(w);
+      b.walls[w.name].push_back(idx);
+      if (w.name != c.walls[k].name) b.walls[c.walls[k].name].push_back(idx);
+      b.wall_spec.push_back(static_cast<int>(k));
+    }
+  }
+}
+
+}  // namespace
+
+std::int64_t insert_sources(const CaseConfig& c, sim::Simulation& sim, const std::string& stage) {
+  const std::vector<int> wall_spec = wall_spec_of(c, sim);
+  std::int64_t added = 0;
+  for (std::size_t k = 0; k < c.sources.size(); ++k) {
+    const ParticleSourceSpec& s = c.sources[k];
+    if (s.stage != stage) continue;
+    std::vector<state::ParticleInit> ps;
+    if (s.kind == SourceKind::lattice) {
+      ps = lattice_particles(s, material_index(c, s.material));
+    } else if (s.kind == SourceKind::random) {
+      // one stream per source, so that adding a source leaves the others' grains unchanged
+      const auto r = random_particles(s, material_index(c, s.material), sim, c.simulation.seed, 0x9a11u + k);
+      if (!r.complete) {
+        const real_t region = (s.hi.x - s.lo.x) * (s.hi.y - s.lo.y) * (s.hi.z - s.lo.z);
+        real_t vol = 0;
+        for (const auto& g : r.grains) vol += (4.0 / 3.0) * pi * g.radius * g.radius * g.radius;
+        throw InputError(fmt::format(
+            "{}: random insertion placed only {} grains ({} requested) in the region after {} attempts: solid fraction reached {:.3f} "
+            "of the region. Random insertion jams near 0.3; enlarge the region (e.g. pour from a taller one), lower count/volume, or "
+            "insert in several stages",
+            s.where, r.grains.size(), s.count > 0 ? fmt::format("{}", s.count) : fmt::format("volume {:g} m^3", s.volume), r.attempts,
+            vol / region));
+      }
+      ps = r.grains;
+    } else {
+      for (const auto& p : import(c, s)) ps.push_back(p.init);
+    }
+    check_room(c, s, ps, sim, wall_spec);
+    try {
+      for (const auto& p : ps) sim.add_particle(p);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(fmt::format("{}: {}", s.where, e.what()));
+    }
+    added += static_cast<std::int64_t>(ps.size());
+  }
+  return added;
+}
+
+BuiltCase build_case(const CaseConfig& c, const BuildOptions& opt) {
+  BuiltCase b;
+  state::MaterialTable mats;
+  for (const auto& m : c.materials) mats.add(m.m);
+  for (const auto& p : c.pairs) mats.set_override(p.o);
+
+  // The time step comes first: the engine needs it to exist.
+  if (!opt.particles) {
+    // a restart: the checkpoint brings dt (and the runner state dt_R); imported files need not exist
+    sim::SimulationConfig cfg;
+    cfg.law = c.law;
+    cfg.domain = c.domain;
+    cfg.gravity = c.simulation.gravity;
+    cfg.dt = 1;
+    cfg.skin = c.simulation.skin;
+    cfg.local_damping = c.simulation.local_damping;
+    cfg.max_overlap = c.simulation.max_overlap;
+    b.sim = std::make_unique<sim::Simulation>(std::move(mats), cfg);
+    add_walls(c, b);
+    return b;
+  }
+  b.dt_rayleigh = std::numeric_limits<real_t>::max();
+  for (const auto& s : c.sources) {
+    b.dt_rayleigh = std::min(b.dt_rayleigh, source_rayleigh(c, s));
+    if (s.kind == SourceKind::lattice) b.planned_particles += static_cast<std::int64_t>(s.counts[0]) * s.counts[1] * s.counts[2];
+    else if (s.kind == SourceKind::random)
+      b.planned_particles += s.count > 0 ? s.count
+                                         : static_cast<std::int64_t>(std::ceil(s.volume / ((4.0 / 3.0) * pi * std::pow(0.5 * (s.r_min + s.r_max), 3))));
+  }
+  const SimulationSpec& ss = c.simulation;
+  b.dt = ss.dt ? *ss.dt : *ss.dt_rayleigh_fraction * b.dt_rayleigh;
+  const real_t ratio = b.dt / b.dt_rayleigh;
+  if (ratio > 1)
+    throw InputError(fmt::format("{}: simulation.dt = {:.4g} s exceeds the Rayleigh step of the smallest grain, dt_R = {:.4g} s (dt/dt_R = "
+                                 "{:.3g}); the integration would be unstable. Expected dt <= 0.3 dt_R = {:.4g} s",
+                                 ss.where_dt, b.dt, b.dt_rayleigh, ratio, 0.3 * b.dt_rayleigh));
+  if (ratio > 0.3)
+    b.warnings.push_back(fmt::format("{}: dt = {:.4g} s is {:.3g} of the Rayleigh step dt_R = {:.4g} s; practice is 0.1-0.3 dt_R, above that "
+                                     "dense packings may blow up",
+                                     ss.where_dt, b.dt, ratio, b.dt_rayleigh));
+
+  sim::SimulationConfig cfg;
+  cfg.law = c.law;
+  cfg.domain = c.domain;
+  cfg.gravity = ss.gravity;
+  cfg.dt = b.dt;
+  cfg.skin = ss.skin;
+  cfg.local_damping = ss.local_damping;
+  cfg.max_overlap = ss.max_overlap;
+  b.sim = std::make_unique<sim::Simulation>(std::move(mats), cfg);
+  add_walls(c, b);
+  insert_sources(c, *b.sim, "");
+  return b;
+}
+
+}  // namespace granum::app

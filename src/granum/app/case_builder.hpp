@@ -1,0 +1,41 @@
+// CaseConfig -> a ready sim::Simulation: materials, walls (a box becomes its planes), the grains
+// of every source due before the first stage, and the time step.
+//
+// The checks that need the grains are made here, each an InputError pointing at the case file:
+// grains that lie in a wall (no room), imported grains that overlap or lie outside [domain], a
+// random insertion that cannot place its grains, and a time step above the Rayleigh step.
+#pragma once
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "granum/app/case_config.hpp"
+#include "granum/sim/simulation.hpp"
+
+namespace granum::app {
+
+struct BuiltCase {
+  std::unique_ptr<sim::Simulation> sim;
+  std::map<std::string, std::vector<int>> walls;  // wall or box-face name -> indices in sim->walls()
+  std::vector<int> wall_spec;                     // per sim wall: index of its [[wall]]
+  real_t dt_rayleigh = 0;                         // over every grain the case will hold [s]
+  real_t dt = 0;                                  // [s]
+  std::int64_t planned_particles = 0;             // grains of all sources (random by volume: estimate)
+  std::vector<std::string> warnings;
+};
+
+struct BuildOptions {
+  bool particles = true;  // false for a restart: the checkpoint brings the grains
+};
+
+BuiltCase build_case(const CaseConfig& c, const BuildOptions& opt = {});
+
+// Adds the grains of the sources bound to `stage` ("" for those before the first stage), placed
+// against the grains and walls the simulation holds now. Returns how many were added.
+std::int64_t insert_sources(const CaseConfig& c, sim::Simulation& sim, const std::string& stage);
+
+// The Simulation's walls built from one [[wall]] (a box gives up to six planes).
+std::vector<walls::Wall> make_walls(const WallSpec& w, int material);
+
+}  // namespace granum::app

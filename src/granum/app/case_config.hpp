@@ -1,0 +1,150 @@
+// CaseConfig: a case file after parsing and validation, as plain structs (docs/case-file.md).
+//
+// The TOML is read once, at the boundary (case_parser.hpp); everything after it (building the
+// Simulation, the runner, `granum check`) works on these structs and never sees TOML. Every spec
+// keeps `where`, the FILE:LINE:COLUMN it came from, so that errors found later (a wall that leaves
+// no room, an insertion that cannot place its grains) still point into the case file.
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "granum/contact/contact_law.hpp"
+#include "granum/core/domain.hpp"
+#include "granum/state/material.hpp"
+#include "granum/walls/wall.hpp"
+
+namespace granum::app {
+
+struct SimulationSpec {
+  std::optional<real_t> dt;                    // [s], > 0
+  std::optional<real_t> dt_rayleigh_fraction;  // dt = f dt_Rayleigh, f in (0, 1]
+  Vec3 gravity{0, 0, -9.81};                   // [m/s^2]
+  real_t skin = 0;                             // [m]; 0: 0.2 R_min (engine default)
+  real_t local_damping = 0;                    // [-], [0, 1)
+  real_t max_overlap = 0.1;                    // [-], (0, 1]
+  std::uint64_t seed = 1;
+  int threads = 0;                             // 0: OpenMP default
+  std::string where_dt;                        // where dt or dt_rayleigh_fraction was given
+};
+
+struct MaterialSpec {
+  state::Material m;
+  std::string where;
+};
+
+struct PairSpec {
+  state::PairOverride o;
+  std::string where;
+};
+
+// A servo: the wall moves along its normal so that the grains' compressive force on it approaches
+// a target, v = clamp(gain (F_target - F_n), -max_speed, max_speed) n (PFC's servo mechanism).
+struct ServoSpec {
+  real_t target_force = 0;  // [N] (from force, or pressure * area)
+  real_t gain = 0;          // [m/(s N)]
+  real_t max_speed = 0;     // [m/s]
+};
+
+struct MotionSpec {
+  walls::WallMotion motion;        // fixed, constant or table (table times relative, see below)
+  std::optional<ServoSpec> servo;  // controlled
+  std::string where;
+};
+
+struct WallSpec {
+  std::string name;
+  std::string type;  // plane | disk | cylinder | box
+  std::string material;
+  Vec3 point{}, normal{0, 0, 1};
+  real_t radius = 0, length = 0;
+  Vec3 lo{}, hi{};                 // box
+  std::vector<std::string> open;   // box faces left out: xlo xhi ylo yhi zlo zhi
+  MotionSpec motion;               // from t = 0; table times are absolute
+  std::string where;
+};
+
+enum class SourceKind { file, dump, lattice, random };
+
+struct ParticleSourceSpec {
+  SourceKind kind = SourceKind::lattice;
+  std::string stage;              // insert at the start of this stage; empty: before the first
+  std::string material;           // lattice, random, and the default of a file
+  Vec3 velocity{};                // lattice, random [m/s]
+  // file / dump
+  std::string path;               // resolved against the case file's folder
+  std::vector<std::string> types; // dump: material of type 1, 2, ...
+  real_t overlap_tolerance = 1e-6;  // [-] of the smaller radius
+  // lattice
+  Vec3 origin{}, spacing{};
+  int counts[3] = {0, 0, 0};
+  // lattice and random
+  real_t r_min = 0, r_max = 0;    // [m]; lattice uses r_min
+  // random
+  Vec3 lo{}, hi{};
+  std::int64_t count = 0;         // grains, or 0 when volume is given
+  real_t volume = 0;              // total grain volume [m^3]
+  std::int64_t max_attempts = 0;  // 0: 1000 per grain
+  std::string where;
+};
+
+enum class EndKind { time, steps, kinetic_energy_below, wall_force_above, wall_pressure_above, wall_displacement };
+
+struct StageWallMotion {
+  std::string wall;
+  MotionSpec motion;              // table times relative to the stage start
+};
+
+struct StageSpec {
+  std::string name, kind;
+  EndKind end = EndKind::time;
+  real_t value = 0;               // [s], [steps], [J], [N], [Pa], [m]
+  std::string wall;               // wall conditions
+  std::string component = "normal";  // wall_force_above: normal | x | y | z | magnitude
+  real_t area = 0;                // wall_pressure_above [m^2]
+  real_t min_time = 0;            // [s], conditions other than time/steps
+  std::optional<real_t> max_time; // [s]; the stage ends with a warning when reached
+  std::int64_t check_every = 100; // [steps], kinetic_energy_below
+  std::optional<Vec3> gravity;
+  std::vector<StageWallMotion> walls;
+  std::string where;
+};
+
+struct OutputSpec {
+  std::string dir;                  // empty: runs/<case name>
+  std::optional<real_t> series_every;        // [s]
+  std::optional<std::int64_t> series_steps;  // [steps]
+  std::optional<real_t> vtk_every;           // [s]
+  std::optional<std::int64_t> vtk_steps;     // [steps]
+  bool vtk = true;
+  bool vtk_contacts = false;
+  bool vtk_binary = false;
+  std::optional<real_t> checkpoint_every;       // wall-clock [s]
+  std::optional<std::int64_t> checkpoint_steps; // [steps]
+  int checkpoint_keep = 3;
+  real_t progress_every = 5;        // [s] of wall clock between plain progress lines
+};
+
+struct CaseConfig {
+  std::string name;               // file stem
+  std::string path;               // as given
+  std::string text;               // the file's text, stored in checkpoints
+  std::vector<std::string> overrides;
+  std::string title;
+  SimulationSpec simulation;
+  bool has_domain = false;
+  Domain domain;
+  contact::ContactLawConfig law;
+  std::string preset;
+  std::vector<MaterialSpec> materials;
+  std::vector<PairSpec> pairs;
+  std::vector<WallSpec> walls;
+  std::vector<ParticleSourceSpec> sources;
+  std::vector<StageSpec> stages;
+  OutputSpec output;
+};
+
+std::string to_string(EndKind k);
+
+}  // namespace granum::app

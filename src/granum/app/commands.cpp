@@ -1,0 +1,233 @@
+#include "granum/app/commands.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include "granum/app/case_builder.hpp"
+#include "granum/app/case_parser.hpp"
+#include "granum/app/progress.hpp"
+#include "granum/app/runner.hpp"
+#include "granum/core/error.hpp"
+#include "granum/io/checkpoint.hpp"
+
+namespace granum::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Maps the error types to exit statuses, with one readable message on stderr.
+int guarded(const std::function<int()>& fn) {
+  try {
+    return fn();
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "granum: error: %s\n", e.what());
+    return exit_input;
+  } catch (const FileFormatError& e) {
+    std::fprintf(stderr, "granum: error: %s\n", e.what());
+    return exit_input;
+  } catch (const BlowUpError& e) {
+    std::fprintf(stderr, "granum: the simulation blew up: %s\n", e.what());
+    return exit_blow_up;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "granum: error: %s\n", e.what());
+    return exit_runtime;
+  }
+}
+
+CaseConfig load(const RunArgs& a) {
+  CaseConfig c = load_case(a.case_path, a.sets);
+  if (a.seed) c.simulation.seed = *a.seed;
+  if (a.threads > 0) c.simulation.threads = a.threads;
+  return c;
+}
+
+void set_threads(int n) {
+  if (n > 0) omp_set_num_threads(n);
+}
+
+fs::path out_dir(const RunArgs& a, const CaseConfig& c) {
+  if (!a.out.empty()) return a.out;
+  if (!c.output.dir.empty()) return c.output.dir;
+  return fs::path("runs") / c.name;
+}
+
+int finish(Runner& r, const fs::path& out) {
+  const RunOutcome res = r.run();
+  if (res == RunOutcome::interrupted) {
+    std::fprintf(stderr, "granum: interrupted; checkpoint %s\n  continue with: granum restart %s\n", r.last_checkpoint().c_str(),
+                 r.last_checkpoint().c_str());
+    return exit_interrupted;
+  }
+  const auto& sim = r.sim();
+  std::fprintf(stderr, "granum: done: %zu grains, t = %.6g s, %lld steps; results in %s\n", sim.particles().n_owned(), sim.time(),
+               static_cast<long long>(sim.step_count()), out.string().c_str());
+  return exit_ok;
+}
+
+std::string describe_end(const StageSpec& s) {
+  switch (s.end) {
+    case EndKind::time: return fmt::format("after {:g} s", s.value);
+    case EndKind::steps: return fmt::format("after {:g} steps", s.value);
+    case EndKind::kinetic_energy_below: return fmt::format("when the kinetic energy is below {:g} J", s.value);
+    case EndKind::wall_force_above: return fmt::format("when the force ({}) on {} exceeds {:g} N", s.component, s.wall, s.value);
+    case EndKind::wall_pressure_above: return fmt::format("when the pressure on {} exceeds {:g} Pa", s.wall, s.value);
+    case EndKind::wall_displacement: return fmt::format("when {} has moved {:g} m", s.wall, s.value);
+  }
+  return {};
+}
+
+}  // namespace
+
+int cmd_run(const RunArgs& a) {
+  return guarded([&] {
+    const CaseConfig c = load(a);
+    set_threads(c.simulation.threads);
+    BuiltCase b = build_case(c);
+    const fs::path out = out_dir(a, c);
+    RunOptions o;
+    o.out = out;
+    o.quiet = a.quiet;
+    o.command_line = a.command_line;
+    Runner r(c, std::move(b), o);
+    return finish(r, out);
+  });
+}
+
+int cmd_check(const RunArgs& a) {
+  return guarded([&] {
+    const CaseConfig c = load(a);
+    set_threads(c.simulation.threads);
+    BuiltCase b = build_case(c);
+    sim::Simulation& sim = *b.sim;
+    real_t mass = 0;
+    for (std::size_t k = 0; k < sim.particles().n_owned(); ++k) mass += sim.particles().mass[k];
+    std::printf("case:            %s%s\n", c.path.c_str(), c.title.empty() ? "" : (" (" + c.title + ")").c_str());
+    std::printf("grains:          %zu at the start, %lld over all sources\n", sim.particles().n_owned(),
+                static_cast<long long>(b.planned_particles));
+    std::printf("total mass:      %.6g kg (at the start)\n", mass);
+    std::printf("materials:       %d; walls: %zu; contact law: %s (normal %s, damping %s, tangential %s, rolling %s)\n",
+                sim.materials().size(), sim.walls().size(), c.preset.c_str(), contact::to_string(c.law.normal).c_str(),
+                contact::to_string(c.law.damping).c_str(), contact::to_string(c.law.tangential).c_str(),
+                contact::to_string(c.law.rolling).c_str());
+    std::printf("Rayleigh step:   %.6g s (smallest grain)\n", b.dt_rayleigh);
+    std::printf("time step:       %.6g s = %.3g dt_Rayleigh\n", b.dt, b.dt / b.dt_rayleigh);
+    double steps = 0;
+    bool open_ended = false;
+    for (std::size_t k = 0; k < c.stages.size(); ++k) {
+      const StageSpec& s = c.stages[k];
+      double n = -1;
+      if (s.end == EndKind::time) n = std::ceil(s.value / b.dt - 0.5);
+      else if (s.end == EndKind::steps) n = s.value;
+      else if (s.max_time) n = std::ceil(*s.max_time / b.dt - 0.5);
+      if (n < 0) open_ended = true;
+      else steps += n;
+      const bool bounded = s.end != EndKind::time && s.end != EndKind::steps;
+      std::printf("stage %zu:         %s%s ends %s; %s\n", k + 1, s.name.c_str(), s.kind.empty() ? "" : (" [" + s.kind + "]").c_str(),
+                  describe_end(s).c_str(),
+                  n < 0 ? "steps unknown (no max_time)" : fmt::format("{}{:.0f} steps", bounded ? "at most " : "", n).c_str());
+    }
+    for (const auto& w : b.warnings) std::printf("warning:         %s\n", w.c_str());
+    // a few trial steps measure the speed (and catch an immediate blow-up)
+    double rate = 0;
+    if (sim.particles().n_owned() > 0) {
+      const auto t0 = std::chrono::steady_clock::now();
+      sim.compute_forces();
+      int k = 0;
+      double el = 0;
+      for (; k < 200 && el < 1.0; ++k) {
+        sim.step();
+        el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      }
+      rate = el > 0 ? k / el : 0;
+    }
+    std::printf("estimated steps: %s%.0f\n", open_ended ? "at least " : "", steps);
+    if (rate > 0)
+      std::printf("estimated time:  %s%s at %.3g steps/s (%d threads; measured on the first grains)\n", open_ended ? "at least " : "",
+                  format_duration(steps / rate).c_str(), rate, omp_get_max_threads());
+    std::printf("ok\n");
+    return exit_ok;
+  });
+}
+
+std::string find_checkpoint(const std::string& path) {
+  fs::path p(path);
+  if (!fs::is_directory(p)) return path;
+  if (fs::is_directory(p / "checkpoints")) p /= "checkpoints";
+  fs::path best;
+  for (const auto& e : fs::directory_iterator(p)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("step_", 0) == 0 && e.path().extension() == ".ckpt" && (best.empty() || e.path().filename() > best.filename())) best = e.path();
+  }
+  if (best.empty() && fs::exists(p / "final.ckpt")) best = p / "final.ckpt";
+  if (best.empty()) throw InputError(fmt::format("{}: no checkpoint (step_*.ckpt or final.ckpt) in this folder", path));
+  return best.string();
+}
+
+int cmd_restart(const RunArgs& a) {
+  return guarded([&] {
+    const fs::path ckpt = find_checkpoint(a.case_path);
+    const io::CheckpointMeta meta = io::read_checkpoint_meta(ckpt);
+    CaseConfig c = parse_case(meta.case_text, meta.case_path, meta.overrides);
+    c.simulation.seed = meta.seed;
+    if (a.threads > 0) c.simulation.threads = a.threads;
+    set_threads(c.simulation.threads);
+    RunnerState st = decode_runner_state(meta.runner_state);
+    BuiltCase b = build_case(c, BuildOptions{false});
+    io::restore_checkpoint(ckpt, *b.sim);
+    // the run's folder: where it said it wrote, else the folder above checkpoints/
+    fs::path from = st.out_dir;
+    if (!fs::is_directory(from)) from = fs::absolute(ckpt).parent_path().parent_path();
+    const fs::path out = a.out.empty() ? from : fs::path(a.out);
+    RunOptions o;
+    o.out = out;
+    o.quiet = a.quiet;
+    o.command_line = a.command_line;
+    Runner r(c, std::move(b), o);
+    r.resume(st, from, ckpt);
+    return finish(r, out);
+  });
+}
+
+int cmd_plot(const std::string& run_dir) {
+  return guarded([&] {
+    if (!fs::exists(fs::path(run_dir) / "series.csv"))
+      throw InputError(fmt::format("{}: not a run folder (no series.csv); give the folder `granum run` wrote", run_dir));
+    std::vector<fs::path> candidates;
+    if (const char* env = std::getenv("GRANUM_PLOT_SCRIPT")) candidates.emplace_back(env);
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+      fs::path d = exe.parent_path();
+      candidates.push_back(d / ".." / "share" / "granum" / "granum_plot.py");
+      for (int k = 0; k < 5 && !d.empty(); ++k, d = d.parent_path()) candidates.push_back(d / "scripts" / "granum_plot.py");
+    }
+    candidates.push_back(fs::path(GRANUM_SOURCE_DIR) / "scripts" / "granum_plot.py");
+    fs::path script;
+    for (const auto& c : candidates)
+      if (fs::is_regular_file(c)) { script = c; break; }
+    if (script.empty()) throw std::runtime_error("cannot find scripts/granum_plot.py (set GRANUM_PLOT_SCRIPT to its path)");
+    std::fflush(nullptr);
+    const pid_t pid = ::fork();
+    if (pid < 0) throw std::runtime_error("cannot start /usr/bin/python3");
+    if (pid == 0) {
+      const std::string s = script.string();
+      ::execl("/usr/bin/python3", "python3", s.c_str(), run_dir.c_str(), static_cast<char*>(nullptr));
+      std::perror("granum: cannot run /usr/bin/python3");
+      ::_exit(127);
+    }
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    if (WIFEXITED(status)) return WEXITSTATUS(status) == 0 ? exit_ok : exit_runtime;
+    return exit_runtime;
+  });
+}
+
+}  // namespace granum::app

@@ -1,2 +1,0 @@
-// replaced by the case-file and runner sources
-namespace granum::app {}

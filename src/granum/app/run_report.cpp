@@ -1,0 +1,186 @@
+#include "granum/app/run_report.hpp"
+
+#include <ctime>
+
+#include <fmt/format.h>
+
+#include "granum/app/json_writer.hpp"
+
+namespace granum::app {
+
+std::string series_header(const sim::Simulation& sim) {
+  std::string h = "time [s],step [-],kinetic_energy [J],rotational_energy [J],contacts [-],coordination [-],max_overlap [-]";
+  for (const auto& w : sim.walls())
+    for (const char* q : {"fx [N]", "fy [N]", "fz [N]", "x [m]", "y [m]", "z [m]"}) h += fmt::format(",wall.{}.{}", w.name, q);
+  return h;
+}
+
+namespace {
+
+void motion_json(JsonWriter& j, const MotionSpec& m) {
+  j.begin_object("motion");
+  switch (m.motion.kind) {
+    case walls::MotionKind::fixed: j.value("kind", "fixed"); break;
+    case walls::MotionKind::constant: j.value("kind", "constant").vec("velocity", m.motion.velocity.x, m.motion.velocity.y, m.motion.velocity.z); break;
+    case walls::MotionKind::table:
+      j.value("kind", "table").begin_array("times");
+      for (double t : m.motion.times) j.value({}, t);
+      j.end_array().begin_array("velocities");
+      for (const auto& v : m.motion.velocities) j.vec({}, v.x, v.y, v.z);
+      j.end_array();
+      break;
+    case walls::MotionKind::controlled:
+      j.value("kind", "servo").value("target_force", m.servo->target_force).value("gain", m.servo->gain).value("max_speed", m.servo->max_speed);
+      break;
+  }
+  j.end_object();
+}
+
+}  // namespace
+
+void write_case_json(JsonWriter& j, const CaseConfig& c) {
+  j.begin_object("case");
+  j.value("path", c.path).value("name", c.name).value("title", c.title);
+  j.begin_array("overrides");
+  for (const auto& o : c.overrides) j.value({}, o);
+  j.end_array();
+  const SimulationSpec& s = c.simulation;
+  j.begin_object("simulation");
+  if (s.dt) j.value("dt", *s.dt);
+  if (s.dt_rayleigh_fraction) j.value("dt_rayleigh_fraction", *s.dt_rayleigh_fraction);
+  j.vec("gravity", s.gravity.x, s.gravity.y, s.gravity.z).value("skin", s.skin).value("local_damping", s.local_damping);
+  j.value("max_overlap", s.max_overlap).value("seed", static_cast<std::int64_t>(s.seed)).value("threads", s.threads).end_object();
+  if (c.has_domain) {
+    j.begin_object("domain").vec("lo", c.domain.lo.x, c.domain.lo.y, c.domain.lo.z).vec("hi", c.domain.hi.x, c.domain.hi.y, c.domain.hi.z);
+    j.begin_array("periodic");
+    for (bool p : c.domain.periodic) j.value({}, p);
+    j.end_array().end_object();
+  }
+  j.begin_object("contact").value("preset", c.preset).value("normal", contact::to_string(c.law.normal));
+  j.value("damping", contact::to_string(c.law.damping)).value("tangential", contact::to_string(c.law.tangential));
+  j.value("rolling", contact::to_string(c.law.rolling)).end_object();
+  j.begin_array("material");
+  for (const auto& ms : c.materials) {
+    const auto& m = ms.m;
+    j.begin_object().value("name", m.name).value("density", m.density).value("youngs_modulus", m.E).value("poisson_ratio", m.nu);
+    j.value("shear_modulus", m.shear_modulus()).value("restitution", m.e_n).value("friction", m.mu).value("rolling_friction", m.mu_roll);
+    j.value("rigid", m.rigid).value("k_n", m.k_n).value("k_t", m.k_t).value("kappa", m.kappa).value("eta_roll", m.eta_roll).end_object();
+  }
+  j.end_array().begin_array("material_pair");
+  for (const auto& p : c.pairs) {
+    j.begin_object().value("a", p.o.a).value("b", p.o.b);
+    if (p.o.e_n) j.value("restitution", *p.o.e_n);
+    if (p.o.mu) j.value("friction", *p.o.mu);
+    if (p.o.mu_roll) j.value("rolling_friction", *p.o.mu_roll);
+    if (p.o.k_n) j.value("k_n", *p.o.k_n);
+    if (p.o.k_t) j.value("k_t", *p.o.k_t);
+    j.end_object();
+  }
+  j.end_array().begin_array("wall");
+  for (const auto& w : c.walls) {
+    j.begin_object().value("name", w.name).value("type", w.type).value("material", w.material);
+    if (w.type == "box") {
+      j.vec("lo", w.lo.x, w.lo.y, w.lo.z).vec("hi", w.hi.x, w.hi.y, w.hi.z).begin_array("open");
+      for (const auto& f : w.open) j.value({}, f);
+      j.end_array();
+    } else {
+      j.vec("point", w.point.x, w.point.y, w.point.z).vec(w.type == "cylinder" ? "axis" : "normal", w.normal.x, w.normal.y, w.normal.z);
+      if (w.type != "plane") j.value("radius", w.radius);
+      if (w.type == "cylinder") j.value("length", w.length);
+    }
+    motion_json(j, w.motion);
+    j.end_object();
+  }
+  j.end_array().begin_array("particles");
+  const char* kinds[] = {"file", "dump", "lattice", "random"};
+  for (const auto& p : c.sources) {
+    j.begin_object().value("source", kinds[static_cast<int>(p.kind)]).value("stage", p.stage);
+    if (!p.path.empty()) j.value("path", p.path);
+    if (!p.material.empty()) j.value("material", p.material);
+    if (p.kind == SourceKind::lattice)
+      j.vec("origin", p.origin.x, p.origin.y, p.origin.z).vec("spacing", p.spacing.x, p.spacing.y, p.spacing.z)
+          .vec("counts", p.counts[0], p.counts[1], p.counts[2]).value("radius", p.r_min);
+    if (p.kind == SourceKind::random) {
+      j.vec("lo", p.lo.x, p.lo.y, p.lo.z).vec("hi", p.hi.x, p.hi.y, p.hi.z).vec("radius_range", p.r_min, p.r_max, 0);
+      if (p.count) j.value("count", p.count);
+      else j.value("volume", p.volume);
+    }
+    j.end_object();
+  }
+  j.end_array().begin_array("stage");
+  for (const auto& s : c.stages) {
+    j.begin_object().value("name", s.name).value("kind", s.kind).value("end", to_string(s.end)).value("value", s.value);
+    if (!s.wall.empty()) j.value("wall", s.wall);
+    if (s.end == EndKind::wall_force_above) j.value("component", s.component);
+    if (s.end == EndKind::wall_pressure_above) j.value("area", s.area);
+    if (s.end != EndKind::time && s.end != EndKind::steps) j.value("min_time", s.min_time);
+    if (s.max_time) j.value("max_time", *s.max_time);
+    if (s.end == EndKind::kinetic_energy_below) j.value("check_every", s.check_every);
+    if (s.gravity) j.vec("gravity", s.gravity->x, s.gravity->y, s.gravity->z);
+    j.begin_array("walls");
+    for (const auto& m : s.walls) {
+      j.begin_object().value("wall", m.wall);
+      motion_json(j, m.motion);
+      j.end_object();
+    }
+    j.end_array().end_object();
+  }
+  j.end_array();
+  const OutputSpec& o = c.output;
+  j.begin_object("output").value("dir", o.dir);
+  if (o.series_every) j.value("series_every", *o.series_every);
+  else j.value("series_steps", o.series_steps.value_or(100));
+  j.value("vtk", o.vtk);
+  if (o.vtk_every) j.value("vtk_every", *o.vtk_every);
+  else j.value("vtk_steps", o.vtk_steps.value_or(5000));
+  j.value("vtk_contacts", o.vtk_contacts).value("vtk_binary", o.vtk_binary);
+  if (o.checkpoint_every) j.value("checkpoint_every", *o.checkpoint_every);
+  if (o.checkpoint_steps) j.value("checkpoint_steps", *o.checkpoint_steps);
+  j.value("checkpoint_keep", o.checkpoint_keep).end_object();
+  j.end_object();
+}
+
+std::string run_json(const CaseConfig& c, const BuiltCase& b, const RunnerState& st, const RunTimings& t, const std::string& status,
+                     const std::string& message, const std::string& command_line, const std::string& last_checkpoint) {
+  const sim::Simulation& sim = *b.sim;
+  JsonWriter j;
+  j.begin_object();
+  j.value("granum_version", GRANUM_VERSION).value("status", status);
+  if (!message.empty()) j.value("message", message);
+  j.value("command_line", command_line);
+  const std::time_t now = std::time(nullptr);
+  char buf[64];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  j.value("written_at", buf);
+  write_case_json(j, c);
+  real_t mass = 0;
+  for (std::size_t k = 0; k < sim.particles().n_owned(); ++k) mass += sim.particles().mass[k];
+  j.begin_object("derived");
+  j.value("particles", static_cast<std::int64_t>(sim.particles().n_owned())).value("total_mass", mass);
+  j.value("rayleigh_step", st.dt_rayleigh).value("dt", st.dt).value("dt_over_rayleigh", st.dt / st.dt_rayleigh);
+  j.begin_array("walls");
+  for (const auto& w : sim.walls()) j.value({}, w.name);
+  j.end_array().end_object();
+  j.begin_object("timings").value("wall_seconds", t.wall_seconds).value("segment_wall_seconds", t.segment_wall_seconds);
+  j.value("segment_steps", t.segment_steps).value("steps_per_second", t.segment_wall_seconds > 0 ? t.segment_steps / t.segment_wall_seconds : 0.0);
+  j.value("segments", st.segments).end_object();
+  j.begin_object("summary").value("time", sim.time()).value("steps", sim.step_count());
+  j.value("kinetic_energy", sim.kinetic_energy()).value("rotational_energy", sim.rotational_energy());
+  j.value("contacts", sim.contact_count()).value("coordination", sim.coordination_number()).value("checkpoints", st.checkpoints);
+  if (!last_checkpoint.empty()) j.value("last_checkpoint", last_checkpoint);
+  j.begin_array("stages");
+  for (const auto& r : st.stages) {
+    j.begin_object().value("name", r.name).value("t_start", r.t_start).value("step_start", r.step_start);
+    if (r.step_end >= 0) j.value("t_end", r.t_end).value("step_end", r.step_end).value("end_reason", r.end_reason);
+    j.end_object();
+  }
+  j.end_array().begin_array("walls");
+  for (const auto& w : sim.walls())
+    j.begin_object().value("name", w.name).vec("force", w.force.x, w.force.y, w.force.z).vec("point", w.point.x, w.point.y, w.point.z)
+        .vec("displacement", w.displacement.x, w.displacement.y, w.displacement.z).end_object();
+  j.end_array().end_object();
+  j.end_object();
+  return j.str();
+}
+
+}  // namespace granum::app

@@ -1,0 +1,416 @@
+#include "granum/app/runner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+
+#include <fmt/format.h>
+
+#include "granum/app/case_parser.hpp"
+#include "granum/app/run_report.hpp"
+#include "granum/core/error.hpp"
+#include "granum/io/atomic_file.hpp"
+#include "granum/io/checkpoint.hpp"
+
+namespace granum::app {
+
+namespace {
+
+volatile std::sig_atomic_t g_signal = 0;
+
+extern "C" void on_signal(int s) {
+  if (g_signal) {  // a second Ctrl-C: stop now, without the checkpoint
+    std::signal(s, SIG_DFL);
+    std::raise(s);
+    return;
+  }
+  g_signal = s;
+}
+
+// Installs the handlers for the life of a run.
+struct SignalGuard {
+  using Handler = void (*)(int);
+  Handler old_int, old_term;
+  SignalGuard() {
+    g_signal = 0;
+    old_int = std::signal(SIGINT, on_signal);
+    old_term = std::signal(SIGTERM, on_signal);
+  }
+  ~SignalGuard() {
+    std::signal(SIGINT, old_int);
+    std::signal(SIGTERM, old_term);
+  }
+};
+
+std::string g(double v) { return fmt::format("{:.10g}", v); }
+
+}  // namespace
+
+int pending_signal() { return g_signal; }
+
+Runner::Runner(const CaseConfig& c, BuiltCase b, RunOptions o)
+    : c_(c), b_(std::move(b)), o_(std::move(o)), progress_(o_.quiet, c.output.progress_every) {
+  st_.dt = b_.dt;
+  st_.dt_rayleigh = b_.dt_rayleigh;
+  st_.out_dir = std::filesystem::absolute(o_.out).string();
+  servo_.resize(b_.sim->walls().size());
+  for (std::size_t w = 0; w < servo_.size(); ++w) servo_[w] = c_.walls[static_cast<std::size_t>(b_.wall_spec[w])].motion.servo;
+}
+
+void Runner::resume(RunnerState s, const std::filesystem::path& from_dir, const std::filesystem::path& checkpoint) {
+  s.out_dir = std::filesystem::absolute(o_.out).string();
+  ++s.segments;
+  st_ = std::move(s);
+  resumed_ = true;
+  // servo walls of the stages begun so far (their velocities came back with the checkpoint)
+  const std::size_t upto = std::min<std::size_t>(st_.stage + (st_.stage_started ? 1 : 0), c_.stages.size());
+  for (std::size_t k = 0; k < upto; ++k)
+    for (const auto& m : c_.stages[k].walls)
+      for (int w : b_.walls.at(m.wall)) servo_[static_cast<std::size_t>(w)] = m.motion.servo;
+  std::filesystem::create_directories(o_.out / "checkpoints");
+  const std::int64_t step = b_.sim->step_count();
+  series_ = CsvLog(o_.out / "series.csv", series_header(*b_.sim));
+  events_ = CsvLog(o_.out / "events.csv", "time [s],step [-],stage,kind,message");
+  series_.adopt(from_dir / "series.csv", step);
+  events_.adopt(from_dir / "events.csv", step);
+  const bool same_dir = std::filesystem::equivalent(from_dir, o_.out);
+  if (!same_dir) {  // frames of the earlier segment stay in its own folder
+    st_.vtk_times.clear();
+  }
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(o_.out / "checkpoints", ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("step_", 0) == 0 && n.size() == 22 && std::stoll(n.substr(5, 12)) <= step) checkpoints_.push_back(e.path());
+  }
+  std::sort(checkpoints_.begin(), checkpoints_.end());
+  event("restart", fmt::format("continued from {} at step {} (segment {})", checkpoint.string(), step, st_.segments));
+}
+
+double Runner::wall_now() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+
+void Runner::event(const std::string& kind, const std::string& message) {
+  const std::string stage = st_.stage < c_.stages.size() ? c_.stages[st_.stage].name : "";
+  events_.add_row(fmt::format("{},{},{},{},{}", g(b_.sim->time()), b_.sim->step_count(), csv_quote(stage), kind, csv_quote(message)));
+}
+
+void Runner::warn(const std::string& message) {
+  event("warning", message);
+  progress_.clear();
+  std::fprintf(stderr, "granum: warning: %s\n", message.c_str());
+}
+
+void Runner::begin_stage() {
+  sim::Simulation& sim = *b_.sim;
+  const StageSpec& s = c_.stages[st_.stage];
+  StageRecord r;
+  r.name = s.name;
+  r.t_start = sim.time();
+  r.step_start = sim.step_count();
+  st_.stages.push_back(r);
+  const std::int64_t added = insert_sources(c_, sim, s.name);
+  for (const auto& m : s.walls)
+    for (int w : b_.walls.at(m.wall)) {
+      walls::Wall& wall = sim.walls()[static_cast<std::size_t>(w)];
+      wall.motion = m.motion.motion;
+      for (auto& t : wall.motion.times) t += sim.time();  // a stage's table counts from the stage start
+      if (m.motion.servo) wall.motion.velocity = wall.velocity;
+      servo_[static_cast<std::size_t>(w)] = m.motion.servo;
+    }
+  if (s.gravity) sim.set_gravity(*s.gravity);
+  st_.stage_t0 = sim.time();
+  st_.stage_step0 = sim.step_count();
+  st_.wall_disp0.clear();
+  for (const auto& w : sim.walls()) st_.wall_disp0.push_back(w.displacement);
+  st_.stage_started = true;
+  stage_wall0_ = wall_now();
+  stage_wall_step0_ = sim.step_count();
+  std::string end;
+  switch (s.end) {
+    case EndKind::time: end = fmt::format("time = {:g} s", s.value); break;
+    case EndKind::steps: end = fmt::format("steps = {:g}", s.value); break;
+    case EndKind::kinetic_energy_below: end = fmt::format("kinetic energy below {:g} J", s.value); break;
+    case EndKind::wall_force_above: end = fmt::format("force ({}) on wall {} above {:g} N", s.component, s.wall, s.value); break;
+    case EndKind::wall_pressure_above: end = fmt::format("pressure on wall {} above {:g} Pa", s.wall, s.value); break;
+    case EndKind::wall_displacement: end = fmt::format("wall {} moved {:g} m", s.wall, s.value); break;
+  }
+  event("stage_start", fmt::format("stage {} of {}{}: ends at {}{}", st_.stage + 1, c_.stages.size(), s.kind.empty() ? "" : " (" + s.kind + ")",
+                                   end, added ? fmt::format("; inserted {} grains", added) : ""));
+}
+
+double Runner::stage_quantity(const StageSpec& s) const {
+  const sim::Simulation& sim = *b_.sim;
+  if (s.end == EndKind::kinetic_energy_below) return sim.kinetic_energy() + sim.rotational_energy();
+  if (s.wall.empty()) return 0;
+  const int w = b_.walls.at(s.wall).front();
+  const walls::Wall& wall = sim.walls()[static_cast<std::size_t>(w)];
+  const real_t f_n = -dot(wall.force, wall.normal);  // grains push the wall against its normal
+  switch (s.end) {
+    case EndKind::wall_force_above:
+      if (s.component == "normal") return f_n;
+      if (s.component == "magnitude") return norm(wall.force);
+      return std::fabs(wall.force[s.component[0] - 'x']);
+    case EndKind::wall_pressure_above: return f_n / s.area;
+    case EndKind::wall_displacement: return norm(wall.displacement - st_.wall_disp0[static_cast<std::size_t>(w)]);
+    default: return 0;
+  }
+}
+
+std::string Runner::stage_quantity_text(const StageSpec& s) const {
+  switch (s.end) {
+    case EndKind::kinetic_energy_below: return fmt::format("KE {:.3g} J (target < {:.3g})", stage_quantity(s), s.value);
+    case EndKind::wall_force_above: return fmt::format("F({}) {:.4g} N of {:.4g}", s.wall, stage_quantity(s), s.value);
+    case EndKind::wall_pressure_above: return fmt::format("p({}) {:.4g} Pa of {:.4g}", s.wall, stage_quantity(s), s.value);
+    case EndKind::wall_displacement: return fmt::format("u({}) {:.4g} m of {:.4g}", s.wall, stage_quantity(s), s.value);
+    default: return {};
+  }
+}
+
+std::string Runner::check_end(const StageSpec& s) const {
+  const sim::Simulation& sim = *b_.sim;
+  const double elapsed = sim.time() - st_.stage_t0;
+  const double half = 0.5 * sim.dt();
+  const std::int64_t steps = sim.step_count() - st_.stage_step0;
+  switch (s.end) {
+    case EndKind::time: return elapsed >= s.value - half ? "condition" : "";
+    case EndKind::steps: return static_cast<double>(steps) >= s.value ? "condition" : "";
+    default: break;
+  }
+  if (elapsed >= s.min_time - half) {
+    if (s.end == EndKind::kinetic_energy_below) {
+      if (steps % s.check_every == 0 && stage_quantity(s) < s.value) return "condition";
+    } else if (stage_quantity(s) >= s.value * (1 - 1e-12)) {  // a constant-speed wall lands on its value within rounding
+      return "condition";
+    }
+  }
+  if (s.max_time && elapsed >= *s.max_time - half) return "max_time";
+  return "";
+}
+
+void Runner::end_stage(const std::string& reason) {
+  const StageSpec& s = c_.stages[st_.stage];
+  StageRecord& r = st_.stages.back();
+  r.t_end = b_.sim->time();
+  r.step_end = b_.sim->step_count();
+  r.end_reason = reason;
+  if (reason == "max_time")
+    warn(fmt::format("stage '{}' reached max_time = {:g} s before its end condition ({})", s.name, *s.max_time, stage_quantity_text(s)));
+  event("stage_end", fmt::format("stage '{}' ended after {:.6g} s, {} steps ({}){}", s.name, r.t_end - r.t_start, r.step_end - r.step_start,
+                                 reason, s.end == EndKind::time || s.end == EndKind::steps ? "" : "; " + stage_quantity_text(s)));
+}
+
+void Runner::apply_servos() {
+  for (std::size_t k = 0; k < servo_.size(); ++k) {
+    if (!servo_[k]) continue;
+    walls::Wall& w = b_.sim->walls()[k];
+    const ServoSpec& s = *servo_[k];
+    const real_t f_n = -dot(w.force, w.normal);
+    const real_t v = std::clamp(s.gain * (s.target_force - f_n), -s.max_speed, s.max_speed);
+    w.motion.kind = walls::MotionKind::controlled;
+    w.motion.velocity = v * w.normal;  // short of the target: move into the grains
+  }
+}
+
+void Runner::series_row() {
+  const sim::Simulation& sim = *b_.sim;
+  if (st_.last_series_step == sim.step_count()) return;
+  st_.last_series_step = sim.step_count();
+  std::string row = fmt::format("{},{},{},{},{},{},{}", g(sim.time()), sim.step_count(), g(sim.kinetic_energy()), g(sim.rotational_energy()),
+                                sim.contact_count(), g(sim.coordination_number()), g(sim.diagnostics().max_overlap_ratio));
+  for (const auto& w : sim.walls())
+    row += fmt::format(",{},{},{},{},{},{}", g(w.force.x), g(w.force.y), g(w.force.z), g(w.point.x), g(w.point.y), g(w.point.z));
+  series_.add_row(row);
+}
+
+void Runner::vtk_frame() {
+  if (!vtk_ || st_.last_vtk_step == b_.sim->step_count()) return;
+  st_.last_vtk_step = b_.sim->step_count();
+  vtk_->write_frame(*b_.sim);
+  st_.vtk_times = vtk_->times();
+}
+
+void Runner::write_outputs(bool force) {
+  const sim::Simulation& sim = *b_.sim;
+  const OutputSpec& o = c_.output;
+  const double t = sim.time(), half = 0.5 * sim.dt();
+  const std::int64_t step = sim.step_count();
+  auto due = [&](const std::optional<real_t>& every, const std::optional<std::int64_t>& steps, std::int64_t def, std::int64_t& next) {
+    if (force) return true;
+    if (every) {
+      if (t < static_cast<double>(next) * *every - half) return false;
+      next = static_cast<std::int64_t>(std::floor((t + half) / *every)) + 1;
+      return true;
+    }
+    return step % (steps ? *steps : def) == 0;
+  };
+  if (due(o.series_every, o.series_steps, 100, st_.series_next)) series_row();
+  if (o.vtk && due(o.vtk_every, o.vtk_steps, 5000, st_.vtk_next)) vtk_frame();
+  if (force || wall_now() - last_flush_ >= 1.0) {
+    series_.flush();
+    events_.flush();
+    last_flush_ = wall_now();
+  }
+}
+
+void Runner::checkpoint(const std::filesystem::path& path) {
+  series_.flush();
+  events_.flush();
+  const double before = st_.wall_seconds;
+  st_.wall_seconds = before + wall_now();
+  ++st_.checkpoints;
+  io::CheckpointMeta meta;
+  meta.case_path = c_.path;
+  meta.case_text = c_.text;
+  meta.overrides = c_.overrides;
+  meta.seed = c_.simulation.seed;
+  meta.runner_state = encode(st_);
+  st_.wall_seconds = before;
+  io::write_checkpoint(path, *b_.sim, meta);
+  last_checkpoint_ = path;
+  last_ckpt_wall_ = wall_now();
+}
+
+void Runner::periodic_checkpoint() {
+  const std::filesystem::path dir = o_.out / "checkpoints";
+  const auto path = dir / fmt::format("step_{:012}.ckpt", b_.sim->step_count());
+  checkpoint(path);
+  checkpoints_.push_back(path);
+  while (checkpoints_.size() > static_cast<std::size_t>(c_.output.checkpoint_keep)) {
+    std::error_code ec;
+    std::filesystem::remove(checkpoints_.front(), ec);
+    checkpoints_.erase(checkpoints_.begin());
+  }
+  write_run_json("running");
+}
+
+void Runner::write_run_json(const std::string& status, const std::string& message) {
+  RunTimings t;
+  t.wall_seconds = st_.wall_seconds + wall_now();
+  t.segment_wall_seconds = wall_now();
+  t.segment_steps = b_.sim->step_count() - segment_step0_;
+  io::write_atomically(o_.out / "run.json",
+                       run_json(c_, b_, st_, t, status, message, o_.command_line, last_checkpoint_.empty() ? "" : last_checkpoint_.string()));
+}
+
+void Runner::write_final_particles() {
+  // %.17g: a later run (or a test) reads back exactly these numbers
+  const auto& p = b_.sim->particles();
+  std::string s = "id,radius,material,x,y,z,vx,vy,vz,wx,wy,wz\n";
+  for (index_t k : p.by_id()) {
+    const auto i = static_cast<std::size_t>(k);
+    s += fmt::format("{},{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", p.id[i], p.radius[i],
+                     b_.sim->materials()[p.material[i]].name, p.x[i].x, p.x[i].y, p.x[i].z, p.v[i].x, p.v[i].y, p.v[i].z, p.omega[i].x,
+                     p.omega[i].y, p.omega[i].z);
+  }
+  io::write_atomically(o_.out / "particles_final.csv", s);
+}
+
+void Runner::report_progress() {
+  if (!progress_.active()) return;
+  const double now = wall_now();
+  const sim::Simulation& sim = *b_.sim;
+  const StageSpec& s = c_.stages[std::min<std::size_t>(st_.stage, c_.stages.size() - 1)];
+  ProgressInfo p;
+  p.stage = fmt::format("{} {}/{}", s.name, std::min<std::size_t>(st_.stage + 1, c_.stages.size()), c_.stages.size());
+  p.time = sim.time();
+  p.step = sim.step_count();
+  const double dw = now - stage_wall0_;
+  p.steps_per_second = dw > 0 ? static_cast<double>(sim.step_count() - stage_wall_step0_) / dw : 0;
+  const double elapsed = sim.time() - st_.stage_t0;
+  switch (s.end) {
+    case EndKind::time: p.fraction = elapsed / s.value; break;
+    case EndKind::steps: p.fraction = static_cast<double>(sim.step_count() - st_.stage_step0) / s.value; break;
+    case EndKind::kinetic_energy_below: p.fraction = s.max_time ? elapsed / *s.max_time : -1; break;
+    default: p.fraction = std::max(0.0, stage_quantity(s) / s.value); break;
+  }
+  if (p.fraction > 0 && dw > 0 && (s.end == EndKind::time || s.end == EndKind::steps)) p.eta_seconds = dw * (1 - p.fraction) / p.fraction;
+  if (p.eta_seconds < 0 && s.max_time && p.steps_per_second > 0)  // an upper bound
+    p.eta_seconds = (*s.max_time - elapsed) / sim.dt() / p.steps_per_second;
+  p.quantity = stage_quantity_text(s);
+  progress_.update(now, p);
+}
+
+RunOutcome Runner::run() {
+  SignalGuard guard;
+  sim::Simulation& sim = *b_.sim;
+  t0_ = std::chrono::steady_clock::now();
+  segment_step0_ = sim.step_count();
+  std::filesystem::create_directories(o_.out / "checkpoints");
+  if (!resumed_) {
+    series_ = CsvLog(o_.out / "series.csv", series_header(sim));
+    events_ = CsvLog(o_.out / "events.csv", "time [s],step [-],stage,kind,message");
+    event("run_start", fmt::format("case {}, {} stages, dt = {:.4g} s = {:.3g} dt_Rayleigh", c_.path, c_.stages.size(), st_.dt,
+                                   st_.dt / st_.dt_rayleigh));
+    for (const auto& w : b_.warnings) warn(w);
+  }
+  if (c_.output.vtk) {
+    io::VtkOptions vo;
+    vo.contacts = c_.output.vtk_contacts;
+    vo.binary = c_.output.vtk_binary;
+    vtk_ = std::make_unique<io::VtkSeries>(o_.out / "vtk", vo);
+    vtk_->set_history(st_.vtk_times);
+  }
+  try {
+    if (!resumed_) {
+      begin_stage();
+      sim.compute_forces();
+      if (sim.particles().n_owned() == 0) warn("the case starts with no grains");
+      write_outputs(true);
+    }
+    write_run_json("running");
+    while (st_.stage < c_.stages.size()) {
+      if (!st_.stage_started) begin_stage();
+      apply_servos();
+      sim.step();
+      write_outputs(false);
+      const std::string reason = check_end(c_.stages[st_.stage]);
+      if (!reason.empty()) {
+        write_outputs(true);
+        end_stage(reason);
+        ++st_.stage;
+        st_.stage_started = false;
+        if (st_.stage < c_.stages.size()) begin_stage();
+      }
+      const std::int64_t step = sim.step_count();
+      const bool by_steps = c_.output.checkpoint_steps && step % *c_.output.checkpoint_steps == 0;
+      const bool by_clock = c_.output.checkpoint_every && wall_now() - last_ckpt_wall_ >= *c_.output.checkpoint_every;
+      if (g_signal) {
+        const int s = g_signal;
+        progress_.clear();
+        event("interrupted", fmt::format("signal {} ({}); checkpoint written", s, s == SIGINT ? "SIGINT" : "SIGTERM"));
+        // no extra series row or frame here: the restarted run's outputs must equal an uninterrupted run's
+        periodic_checkpoint();
+        write_run_json("interrupted", fmt::format("stopped by {}; continue with: granum restart {}", s == SIGINT ? "SIGINT" : "SIGTERM",
+                                                  last_checkpoint_.string()));
+        return RunOutcome::interrupted;
+      }
+      if ((by_steps || by_clock) && st_.stage < c_.stages.size()) periodic_checkpoint();
+      report_progress();
+    }
+    progress_.clear();
+    write_outputs(true);
+    write_final_particles();
+    event("run_end", fmt::format("completed at t = {:.6g} s, step {}", sim.time(), sim.step_count()));
+    checkpoint(o_.out / "checkpoints" / "final.ckpt");
+    series_.flush();
+    events_.flush();
+    write_run_json("completed");
+    return RunOutcome::completed;
+  } catch (const BlowUpError& e) {
+    progress_.clear();
+    event("blow_up", e.what());
+    series_.flush();
+    events_.flush();
+    write_run_json("blow_up", e.what());
+    throw;
+  } catch (const InputError& e) {
+    progress_.clear();
+    event("error", e.what());
+    series_.flush();
+    events_.flush();
+    write_run_json("input_error", e.what());
+    throw;
+  }
+}
+
+}  // namespace granum::app

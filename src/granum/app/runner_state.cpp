@@ -1,0 +1,139 @@
+#include "granum/app/runner_state.hpp"
+
+#include <cstring>
+
+#include "granum/core/error.hpp"
+
+namespace granum::app {
+
+namespace {
+
+constexpr std::uint32_t kMagic = 0x47525331;  // "GRS1"
+
+struct Out {
+  std::vector<std::uint8_t> b;
+  void u64(std::uint64_t v) {
+    for (int k = 0; k < 8; ++k) b.push_back(static_cast<std::uint8_t>(v >> (8 * k)));
+  }
+  void i64(std::int64_t v) { u64(static_cast<std::uint64_t>(v)); }
+  void f64(double v) {
+    std::uint64_t u;
+    std::memcpy(&u, &v, 8);
+    u64(u);
+  }
+  void vec(const Vec3& v) { f64(v.x); f64(v.y); f64(v.z); }
+  void str(const std::string& s) {
+    u64(s.size());
+    b.insert(b.end(), s.begin(), s.end());
+  }
+};
+
+struct In {
+  const std::vector<std::uint8_t>& b;
+  std::size_t p = 0;
+  void need(std::size_t n) const {
+    if (b.size() - p < n) throw FileFormatError("the checkpoint's runner state is truncated");
+  }
+  std::uint64_t u64() {
+    need(8);
+    std::uint64_t v = 0;
+    for (int k = 0; k < 8; ++k) v |= static_cast<std::uint64_t>(b[p + static_cast<std::size_t>(k)]) << (8 * k);
+    p += 8;
+    return v;
+  }
+  std::int64_t i64() { return static_cast<std::int64_t>(u64()); }
+  double f64() {
+    const std::uint64_t u = u64();
+    double v;
+    std::memcpy(&v, &u, 8);
+    return v;
+  }
+  Vec3 vec() {
+    Vec3 v;
+    v.x = f64(); v.y = f64(); v.z = f64();
+    return v;
+  }
+  std::size_t count(std::size_t each) {
+    const std::uint64_t n = u64();
+    if (n > (b.size() - p) / each) throw FileFormatError("the checkpoint's runner state is corrupt (bad count)");
+    return static_cast<std::size_t>(n);
+  }
+  std::string str() {
+    const std::size_t n = count(1);
+    std::string s(b.begin() + static_cast<std::ptrdiff_t>(p), b.begin() + static_cast<std::ptrdiff_t>(p + n));
+    p += n;
+    return s;
+  }
+};
+
+}  // namespace
+
+std::vector<std::uint8_t> encode(const RunnerState& s) {
+  Out o;
+  o.u64(kMagic);
+  o.u64(s.stage);
+  o.u64(s.stage_started);
+  o.f64(s.stage_t0);
+  o.i64(s.stage_step0);
+  o.u64(s.wall_disp0.size());
+  for (const auto& v : s.wall_disp0) o.vec(v);
+  o.i64(s.series_next);
+  o.i64(s.vtk_next);
+  o.i64(s.last_series_step);
+  o.i64(s.last_vtk_step);
+  o.u64(s.vtk_times.size());
+  for (double t : s.vtk_times) o.f64(t);
+  o.i64(s.checkpoints);
+  o.f64(s.dt);
+  o.f64(s.dt_rayleigh);
+  o.f64(s.wall_seconds);
+  o.i64(s.segments);
+  o.u64(s.stages.size());
+  for (const auto& r : s.stages) {
+    o.str(r.name);
+    o.f64(r.t_start);
+    o.f64(r.t_end);
+    o.i64(r.step_start);
+    o.i64(r.step_end);
+    o.str(r.end_reason);
+  }
+  o.str(s.out_dir);
+  return o.b;
+}
+
+RunnerState decode_runner_state(const std::vector<std::uint8_t>& bytes) {
+  In in{bytes};
+  if (in.u64() != kMagic) throw FileFormatError("the checkpoint's runner state is not from this version of granum");
+  RunnerState s;
+  s.stage = static_cast<std::uint32_t>(in.u64());
+  s.stage_started = in.u64() != 0;
+  s.stage_t0 = in.f64();
+  s.stage_step0 = in.i64();
+  s.wall_disp0.resize(in.count(24));
+  for (auto& v : s.wall_disp0) v = in.vec();
+  s.series_next = in.i64();
+  s.vtk_next = in.i64();
+  s.last_series_step = in.i64();
+  s.last_vtk_step = in.i64();
+  s.vtk_times.resize(in.count(8));
+  for (auto& t : s.vtk_times) t = in.f64();
+  s.checkpoints = in.i64();
+  s.dt = in.f64();
+  s.dt_rayleigh = in.f64();
+  s.wall_seconds = in.f64();
+  s.segments = in.i64();
+  s.stages.resize(in.count(40));
+  for (auto& r : s.stages) {
+    r.name = in.str();
+    r.t_start = in.f64();
+    r.t_end = in.f64();
+    r.step_start = in.i64();
+    r.step_end = in.i64();
+    r.end_reason = in.str();
+  }
+  s.out_dir = in.str();
+  if (in.p != bytes.size()) throw FileFormatError("the checkpoint's runner state has trailing bytes");
+  return s;
+}
+
+}  // namespace granum::app
