@@ -148,37 +148,57 @@ void Simulation::pair_forces() {
   const real_t dt = cfg_.dt;
   const Domain dom = cfg_.domain;
   real_t max_ratio = 0;
+  // Rows in blocks of kBlock, two passes per block: geometry of every row (its square root and
+  // division), then the law on the touching ones. The geometry of the next rows no longer waits
+  // behind the long sqrt/div chain of the law, so the core overlaps several rows (measured: the
+  // single pass was latency-bound). Each row is still computed alone, in the same operations, so
+  // the result is bitwise that of one pass and independent of the thread count.
+  constexpr std::size_t kBlock = 16;
+  const std::size_t nblocks = (m + kBlock - 1) / kBlock;
   contact::dispatch(cfg_.law, [&]<class Law>() {
 #pragma omp parallel for schedule(static) reduction(max : max_ratio) if(static_cast<long>(m) >= cfg_.parallel_min)
-    for (std::size_t r = 0; r < m; ++r) {
-      const auto i = static_cast<std::size_t>(pc_.i[r]), j = static_cast<std::size_t>(pc_.j[r]);
-      const Vec3 d = dom.separation(p_.x[j], p_.x[i]);  // x_i - x_j
-      const real_t dist2 = norm2(d);
-      const real_t rs = p_.radius[i] + p_.radius[j];
-      if (dist2 >= rs * rs || dist2 == 0) {
-        if (pc_.touching[r]) {
-          pc_.touching[r] = 0;
-          pc_.hist[r] = {};
-          pc_.f[r] = {};
-          pc_.t_i[r] = {};
-          pc_.t_j[r] = {};
-          pc_.overlap[r] = 0;
-          pc_.f_n[r] = 0;
+    for (std::size_t b = 0; b < nblocks; ++b) {
+      const std::size_t r0 = b * kBlock, nr = std::min(kBlock, m - r0);
+      contact::ContactGeometry gs[kBlock];
+      std::uint32_t on[kBlock];  // rows of the block that touch
+      std::size_t non = 0;
+      for (std::size_t k = 0; k < nr; ++k) {
+        const std::size_t r = r0 + k;
+        const auto i = static_cast<std::size_t>(pc_.i[r]), j = static_cast<std::size_t>(pc_.j[r]);
+        const Vec3 d = dom.separation(p_.x[j], p_.x[i]);  // x_i - x_j
+        const real_t dist2 = norm2(d);
+        const real_t rs = p_.radius[i] + p_.radius[j];
+        if (dist2 >= rs * rs || dist2 == 0) {
+          if (pc_.touching[r]) {
+            pc_.touching[r] = 0;
+            pc_.hist[r] = {};
+            pc_.f[r] = {};
+            pc_.t_i[r] = {};
+            pc_.t_j[r] = {};
+            pc_.overlap[r] = 0;
+            pc_.f_n[r] = 0;
+          }
+          continue;
         }
-        continue;
+        gs[non] = contact::pair_geometry(d, std::sqrt(dist2), p_.radius[i], p_.radius[j], p_.mass[i], p_.mass[j],
+                                         p_.inv_inertia[i], p_.inv_inertia[j], p_.v[i], p_.v[j], p_.omega[i],
+                                         p_.omega[j]);
+        on[non++] = static_cast<std::uint32_t>(k);
       }
-      const contact::ContactGeometry g = contact::pair_geometry(
-          d, std::sqrt(dist2), p_.radius[i], p_.radius[j], p_.mass[i], p_.mass[j], p_.inv_inertia[i],
-          p_.inv_inertia[j], p_.v[i], p_.v[j], p_.omega[i], p_.omega[j]);
-      const auto& pp = pairs_[static_cast<std::size_t>(p_.material[i] * nm + p_.material[j])];
-      const contact::ContactForce cf = Law::evaluate(g, pp, pc_.hist[r], dt);
-      pc_.touching[r] = 1;
-      pc_.f[r] = cf.f;
-      pc_.t_i[r] = cf.t_i;
-      pc_.t_j[r] = cf.t_j;
-      pc_.overlap[r] = g.delta;
-      pc_.f_n[r] = cf.f_n_el;
-      max_ratio = std::max(max_ratio, g.delta / g.r_min);
+      for (std::size_t c = 0; c < non; ++c) {
+        const std::size_t r = r0 + on[c];
+        const contact::ContactGeometry& g = gs[c];
+        const auto i = static_cast<std::size_t>(pc_.i[r]), j = static_cast<std::size_t>(pc_.j[r]);
+        const auto& pp = pairs_[static_cast<std::size_t>(p_.material[i] * nm + p_.material[j])];
+        const contact::ContactForce cf = Law::evaluate(g, pp, pc_.hist[r], dt);
+        pc_.touching[r] = 1;
+        pc_.f[r] = cf.f;
+        pc_.t_i[r] = cf.t_i;
+        pc_.t_j[r] = cf.t_j;
+        pc_.overlap[r] = g.delta;
+        pc_.f_n[r] = cf.f_n_el;
+        max_ratio = std::max(max_ratio, g.delta / g.r_min);
+      }
     }
     return 0;
   });
