@@ -11,6 +11,16 @@ RUN_DIR/plots/:
   wall_<name>_position.png  each wall's position / displacement components against time
   wall_<name>_other.png     any other column of that wall (velocity, contacts, stress, ...)
 
+With an [oedometer] (columns oedo.*, docs/oedometer.md), from the rows after its start:
+
+  e_vs_p.png                void ratio (from the plate gap, and Eq. 2 from e0) against p_top
+  e_vs_logp.png             the same against log p_top (the usual e-log p plot)
+  p_vs_t.png                p_top, p_bottom and sigma_r against time
+  p_vs_u.png                p_top against the top plate's displacement [mm]
+  eoed_vs_p.png             tangent E_oed (oedometer.csv) and E_oed per load step (run.json)
+  tracked_velocities.png    |v| of the tracked grains and their differences from the central one
+                            (tracked.csv, [[track]])
+
 Any subset of the columns may be present; a figure whose columns are missing is skipped. The
 paths written are printed, one a line. Exit status 0 on success (also when nothing could be
 plotted), 1 when series.csv is missing or unreadable.
@@ -105,6 +115,113 @@ def safe(name):
     return re.sub(r"[^A-Za-z0-9_.-]+", "_", name)
 
 
+def scatter_figure(path, title, xlabel, ylabel, curves, logx=False, written=None, steps=None):
+    """curves: list of (label, xs, ys, style); steps: optional (label, xs, ys) drawn as markers."""
+    fig, ax = plt.subplots(figsize=(7, 4.2), dpi=110)
+    drawn = 0
+    for label, xs, ys, style in curves:
+        px, py = finite(xs, ys)
+        if logx:
+            pts = [(x, y) for x, y in zip(px, py) if x > 0]
+            px, py = [q[0] for q in pts], [q[1] for q in pts]
+        if not px:
+            continue
+        ax.plot(px, py, style, label=label, lw=1.2, ms=3)
+        drawn += 1
+    if steps:
+        label, xs, ys = steps
+        if xs:
+            ax.plot(xs, ys, "o", label=label, ms=6)
+            drawn += 1
+    if not drawn:
+        plt.close(fig)
+        return
+    if logx:
+        ax.set_xscale("log")
+    ax.set_title(title)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(True, which="both", alpha=0.35)
+    ax.legend(fontsize="small")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    written.append(path)
+
+
+def oedometer_plots(run_dir, out, by_key, written):
+    p = by_key.get("oedo.p_top")
+    if p is None:
+        return
+    t = by_key["time"].values
+    e2 = by_key.get("oedo.void_ratio_eq2")
+    started = [k for k, v in enumerate(e2.values)] if e2 is None else [k for k, v in enumerate(e2.values) if math.isfinite(v)]
+    if not started:
+        return
+
+    def col(name):
+        c = by_key.get(name)
+        return [c.values[k] for k in started] if c is not None else []
+
+    pt = col("oedo.p_top")
+    pk = [v / 1e3 for v in pt]
+    curves = [("e from the plate gap", pk, col("oedo.void_ratio"), "-"), ("e, Eq. 2 from e0 (cylinder)", pk, col("oedo.void_ratio_eq2"), "-")]
+    scatter_figure(os.path.join(out, "e_vs_p.png"), "Void ratio against pressure", "p_top [kPa]", "void ratio e [-]", curves, written=written)
+    scatter_figure(os.path.join(out, "e_vs_logp.png"), "Void ratio against pressure (log)", "p_top [kPa]", "void ratio e [-]", curves,
+                   logx=True, written=written)
+    ts = [t[k] for k in started]
+    scatter_figure(os.path.join(out, "p_vs_t.png"), "Plate pressures against time", "time [s]", "stress [kPa]",
+                   [("p_top", ts, pk, "-"), ("p_bottom", ts, [v / 1e3 for v in col("oedo.p_bottom")], "-"),
+                    ("sigma_r (side wall)", ts, [v / 1e3 for v in col("oedo.sigma_r")], "-")], written=written)
+    scatter_figure(os.path.join(out, "p_vs_u.png"), "Pressure against displacement", "top plate displacement u [mm]", "p_top [kPa]",
+                   [("p_top", [v * 1e3 for v in col("oedo.displacement")], pk, "-")], written=written)
+
+    curve = os.path.join(run_dir, "oedometer.csv")
+    tangent = []
+    if os.path.isfile(curve):
+        cc = {c.key: c for c in read_series(curve)}
+        if "p_top" in cc and "e_oed_tangent" in cc:
+            tangent = [("tangent E_oed (oedometer.csv)", [v / 1e3 for v in cc["p_top"].values],
+                        [v / 1e6 if v > 0 else math.nan for v in cc["e_oed_tangent"].values], "-")]
+    steps = None
+    run_json = os.path.join(run_dir, "run.json")
+    if os.path.isfile(run_json):
+        import json
+        try:
+            with open(run_json) as f:
+                ls = json.load(f).get("oedometer", {}).get("load_steps", [])
+            steps = ("E_oed per load step (run.json)", [0.5 * (s["p_from"] + s["p_to"]) / 1e3 for s in ls], [s["e_oed"] / 1e6 for s in ls])
+        except (OSError, ValueError, KeyError):
+            steps = None
+    scatter_figure(os.path.join(out, "eoed_vs_p.png"), "Oedometric modulus", "p_top [kPa]", "E_oed [MPa]", tangent, written=written,
+                   steps=steps)
+
+    tracked = os.path.join(run_dir, "tracked.csv")
+    if os.path.isfile(tracked):
+        tc = read_series(tracked)
+        tk = {c.key: c for c in tc}
+        if "time" in tk:
+            tt = tk["time"].values
+            fig, axes = plt.subplots(2, 1, figsize=(7, 6), dpi=110, sharex=True)
+            for c in tc:
+                if c.key.startswith("v."):
+                    axes[0].plot(*finite(tt, c.values), lw=1, label=c.key)
+                elif c.key.startswith("dv."):
+                    axes[1].plot(*finite(tt, c.values), lw=1, label=c.key)
+            axes[0].set_ylabel("|v| [m/s]")
+            axes[1].set_ylabel("|v| - |v_central| [m/s]")
+            axes[1].set_xlabel("time [s]")
+            axes[0].set_title("Tracked grains (the first is the central one)")
+            for a in axes:
+                a.grid(True, alpha=0.35)
+                a.legend(fontsize="x-small", ncol=3)
+            fig.tight_layout()
+            path = os.path.join(out, "tracked_velocities.png")
+            fig.savefig(path)
+            plt.close(fig)
+            written.append(path)
+
+
 def main(argv):
     if len(argv) != 2:
         print("usage: granum_plot.py RUN_DIR", file=sys.stderr)
@@ -174,6 +291,8 @@ def main(argv):
             curves = [(c.label(q) if len(units) > 1 else q, xs, c.values) for q, c in members]
             figure(os.path.join(out, f"wall_{safe(name)}_{kind}.png"), f"Wall '{name}': {kind}", xlabel, curves,
                    ylabel, written=written)
+
+    oedometer_plots(run_dir, out, by_key, written)
 
     for p in written:
         print(p)

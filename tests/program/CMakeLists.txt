@@ -7,6 +7,10 @@ granum_test(program_runner unit runner_test.cpp)
 target_link_libraries(program_runner PRIVATE granum::app)
 target_compile_definitions(program_runner PRIVATE GRANUM_PROGRAM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
+granum_test(program_oedometer unit oedometer_test.cpp)
+target_link_libraries(program_oedometer PRIVATE granum::app)
+target_compile_definitions(program_oedometer PRIVATE GRANUM_PROGRAM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
 # `granum check` on every malformed case in bad/: exit status 2 and the expected message
 add_test(NAME program_bad_inputs
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_corpus.sh $<TARGET_FILE:granum> ${CMAKE_CURRENT_SOURCE_DIR}/bad)
@@ -17,6 +21,12 @@ add_test(NAME program_restart
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.sh $<TARGET_FILE:granum> ${CMAKE_CURRENT_SOURCE_DIR}/cases/restart.toml
                  ${CMAKE_CURRENT_BINARY_DIR}/restart_work)
 set_tests_properties(program_restart PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 600)
+
+# the same with a pour, leveling, servo stages, [oedometer] and [[track]] (their runner state)
+add_test(NAME program_restart_oedometer
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.sh $<TARGET_FILE:granum> ${CMAKE_CURRENT_SOURCE_DIR}/cases/oedometer_restart.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/restart_oedometer_work)
+set_tests_properties(program_restart_oedometer PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 600)
 
 # the examples run and write their outputs (Chung & Ooi within 1 % of Hertz theory)
 add_test(NAME program_examples

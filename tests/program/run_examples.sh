@@ -40,4 +40,23 @@ check limestone-limestone 368.3 7.11 54.20
 check al-plane 49.72 11.37 731.7
 check mg-plane 52.12 7.23 767.1
 run pour-box "$examples/pour-box/pour-box.toml"
+# the oedometer, Sample 1 with grains 100x softer and a 10x longer step (about 10 s instead of
+# minutes): the whole protocol runs, reaches 400 kPa and writes its oedometer outputs
+run oedometer-sample1 "$examples/oedometer/sample1.toml" --set material.sand.youngs_modulus=7.3e8 --set simulation.dt=1.5e-6
+for f in oedometer.csv tracked.csv; do
+  [[ -s $work/oedometer-sample1/$f ]] || { echo "FAIL oedometer-sample1: no $f"; status=1; }
+done
+/usr/bin/python3 - "$work/oedometer-sample1/run.json" << 'PY' || { echo "FAIL oedometer-sample1: run.json"; status=1; }
+import json, sys
+j = json.load(open(sys.argv[1]))
+o = j["oedometer"]
+ok = j["status"] == "completed" and o["target"]["reached"] and len(o["load_steps"]) == 4 and j["grains"]["removed"] > 0
+print(f"  oedometer-sample1: e0 {o['e0_occupied']:.3f} (occupied) {o['e0_cylinder']:.3f} (cylinder), 400 kPa at u = "
+      f"{1e3 * o['target']['displacement']:.4f} mm, max I {o['max_inertial_number']:.2g}")
+sys.exit(0 if ok else 1)
+PY
+/usr/bin/python3 "$examples/../scripts/granum_plot.py" "$work/oedometer-sample1" > /dev/null || { echo "FAIL oedometer-sample1: plot"; status=1; }
+for f in e_vs_p e_vs_logp p_vs_t p_vs_u eoed_vs_p tracked_velocities; do
+  [[ -s $work/oedometer-sample1/plots/$f.png ]] || { echo "FAIL oedometer-sample1: no plots/$f.png"; status=1; }
+done
 exit $status

@@ -98,6 +98,8 @@ std::vector<io::ImportedParticle> import(const CaseConfig& c, const ParticleSour
   return ps;
 }
 
+}  // namespace
+
 // Grains that lie in a wall leave the wall no room: an error naming both.
 void check_room(const CaseConfig& c, const ParticleSourceSpec& s, const std::vector<state::ParticleInit>& ps,
                 const sim::Simulation& sim, const std::vector<int>& wall_spec) {
@@ -134,6 +136,8 @@ void check_room(const CaseConfig& c, const ParticleSourceSpec& s, const std::vec
       }
   }
 }
+
+namespace {
 
 std::vector<int> wall_spec_of(const CaseConfig& c, const sim::Simulation& sim) {
   std::vector<int> out;
@@ -175,13 +179,13 @@ std::int64_t insert_sources(const CaseConfig& c, sim::Simulation& sim, const std
   std::int64_t added = 0;
   for (std::size_t k = 0; k < c.sources.size(); ++k) {
     const ParticleSourceSpec& s = c.sources[k];
-    if (s.stage != stage) continue;
+    if (s.stage != stage || s.pour) continue;  // pours are run by the runner, in batches
     std::vector<state::ParticleInit> ps;
     if (s.kind == SourceKind::lattice) {
       ps = lattice_particles(s, material_index(c, s.material));
     } else if (s.kind == SourceKind::random) {
       // one stream per source, so that adding a source leaves the others' grains unchanged
-      const auto r = random_particles(s, material_index(c, s.material), sim, c.simulation.seed, 0x9a11u + k);
+      const auto r = random_particles(s, material_index(c, s.material), sim, c.simulation.seed, source_stream(k));
       if (!r.complete) {
         const real_t region = (s.hi.x - s.lo.x) * (s.hi.y - s.lo.y) * (s.hi.z - s.lo.z);
         real_t vol = 0;
@@ -233,6 +237,9 @@ BuiltCase build_case(const CaseConfig& c, const BuildOptions& opt) {
   for (const auto& s : c.sources) {
     b.dt_rayleigh = std::min(b.dt_rayleigh, source_rayleigh(c, s));
     if (s.kind == SourceKind::lattice) b.planned_particles += static_cast<std::int64_t>(s.counts[0]) * s.counts[1] * s.counts[2];
+    else if (s.pour)
+      b.planned_particles += s.count > 0 ? s.count
+                                         : static_cast<std::int64_t>(std::llround(s.volume / (pi / 6 * make_distribution(s.dist).mean_d3())));
     else if (s.kind == SourceKind::random)
       b.planned_particles += s.count > 0 ? s.count
                                          : static_cast<std::int64_t>(std::ceil(s.volume / ((4.0 / 3.0) * pi * std::pow(0.5 * (s.r_min + s.r_max), 3))));

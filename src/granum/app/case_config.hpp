@@ -39,12 +39,18 @@ struct PairSpec {
   std::string where;
 };
 
-// A servo: the wall moves along its normal so that the grains' compressive force on it approaches
-// a target, v = clamp(gain (F_target - F_n), -max_speed, max_speed) n (PFC's servo mechanism).
+// A servo: the wall moves along its normal so that the grains' compressive normal load on it
+// (measure::wall_load) approaches a target stress, through protocol::PressureServo:
+//   v = clamp(alpha A / (K_w dt + C_w) (sigma_target - N_w / A), -max_speed, max_speed)
+// A target force F is a target stress F / A with A = 1 m^2.
 struct ServoSpec {
-  real_t target_force = 0;  // [N] (from force, or pressure * area)
-  real_t gain = 0;          // [m/(s N)]
+  real_t pressure = 0;      // sigma_target [Pa] (or the force [N] when by_force)
+  real_t area = 0;          // A [m^2]; 0 until resolved from [oedometer] or the disk radius
+  bool by_force = false;    // given as force = F [N]: area 1 m^2
+  real_t alpha = 0.5;       // [-], (0, 1)
   real_t max_speed = 0;     // [m/s]
+  real_t ramp_time = 0;     // [s]; > 0: the target goes linearly from the stage-start load to pressure
+  std::string where;
 };
 
 struct MotionSpec {
@@ -67,6 +73,15 @@ struct WallSpec {
 
 enum class SourceKind { file, dump, lattice, random };
 
+// A grain size distribution (generate/size_distribution.hpp), diameters [m].
+struct DistributionSpec {
+  std::string kind;                         // uniform_number | uniform_volume | sieve | mixture; "" for radius/diameter/ranges
+  real_t d_min = 0, d_max = 0;              // uniform_* (and the constant size: d_min = d_max)
+  std::vector<real_t> sizes, passing;       // sieve: sizes [m] increasing, passing mass fractions [-] 0 .. 1
+  std::vector<real_t> fr_min, fr_max, fr_share;  // mixture fractions [m], [m], mass share [-]
+  std::vector<real_t> report_sizes;         // sizes [m] at which the realised passing is reported
+};
+
 struct ParticleSourceSpec {
   SourceKind kind = SourceKind::lattice;
   std::string stage;              // insert at the start of this stage; empty: before the first
@@ -84,12 +99,30 @@ struct ParticleSourceSpec {
   // random
   Vec3 lo{}, hi{};
   std::int64_t count = 0;         // grains, or 0 when volume is given
-  real_t volume = 0;              // total grain volume [m^3]
-  std::int64_t max_attempts = 0;  // 0: 1000 per grain
+  real_t volume = 0;              // total grain volume [m^3] (from mass / density when mass is given)
+  real_t mass = 0;                // total grain mass [kg] as given (0: not given)
+  std::int64_t max_attempts = 0;  // 0: 1000 per grain (200 per grain and batch for a pour)
+  // pour (generate::Pour): a random source with a diameter_distribution, a cylinder region,
+  // a mass or batch_every
+  bool pour = false;
+  bool cylinder = false;          // region: vertical cylinder instead of the box lo..hi
+  Vec3 cyl_center{};              // [x, y, z_min] [m]
+  real_t cyl_radius = 0, cyl_height = 0;  // [m]
+  DistributionSpec dist;
+  real_t batch_every = 0;         // [s]; 0: one batch (left-over grains are an error)
   std::string where;
 };
 
-enum class EndKind { time, steps, kinetic_energy_below, wall_force_above, wall_pressure_above, wall_displacement };
+enum class EndKind {
+  time,
+  steps,
+  kinetic_energy_below,
+  wall_force_above,
+  wall_pressure_above,
+  wall_displacement,
+  kinetic_energy_per_grain_below,
+  poured
+};
 
 struct StageWallMotion {
   std::string wall;
@@ -108,6 +141,35 @@ struct StageSpec {
   std::int64_t check_every = 100; // [steps], kinetic_energy_below
   std::optional<Vec3> gravity;
   std::vector<StageWallMotion> walls;
+  bool poured = false;            // the end condition counts only once every pour has inserted all its grains
+  std::optional<real_t> remove_above;  // leveling at the stage start: remove grains above this z [m]
+  bool remove_by_top = false;     // by the grain's top (z + r) instead of its centre
+  std::string where;
+};
+
+// [oedometer]: the cell and what the runner measures on it (measure/oedometer.hpp).
+struct OedometerSpec {
+  std::string top, bottom, side;  // wall names (side: a cylinder; optional)
+  int top_wall = -1, bottom_wall = -1, side_wall = -1;  // indices into CaseConfig::walls
+  real_t radius = 0;              // cell radius R [m] (default: the side cylinder's)
+  real_t height = 0;              // nominal height H [m] for e0 from the cylinder volume; 0: the plate gap at the start
+  std::string start;              // stage whose start is the reference (u = 0, e0)
+  real_t target_pressure = 0;     // [Pa]; 0: none
+  std::vector<real_t> load_steps; // [Pa], for E_oed per step
+  real_t drop_threshold = 0.02;   // [-] relative pressure drop reported
+  real_t inertial_limit = 1e-3;   // [-]
+  real_t balance_limit = 0.05;    // [-]
+  real_t min_pressure = 0;        // [Pa]: below it I and the balance are not checked; 0: 1 % of the largest target
+  int tangent_window = 5;         // [rows], smoothing of the tangent modulus
+  std::string where;
+};
+
+struct TrackSpec {
+  std::string name;               // output file NAME.csv
+  std::vector<std::int64_t> ids;
+  std::optional<Vec3> nearest;    // [m]
+  int neighbours = 4;
+  std::string stage;              // pick at the start of this stage; "" the first
   std::string where;
 };
 
@@ -143,6 +205,8 @@ struct CaseConfig {
   std::vector<ParticleSourceSpec> sources;
   std::vector<StageSpec> stages;
   OutputSpec output;
+  std::optional<OedometerSpec> oedometer;
+  std::vector<TrackSpec> tracks;
 };
 
 std::string to_string(EndKind k);

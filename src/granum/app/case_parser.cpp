@@ -22,6 +22,8 @@ std::string to_string(EndKind k) {
     case EndKind::wall_force_above: return "wall_force_above";
     case EndKind::wall_pressure_above: return "wall_pressure_above";
     case EndKind::wall_displacement: return "wall_displacement";
+    case EndKind::kinetic_energy_per_grain_below: return "kinetic_energy_per_grain_below";
+    case EndKind::poured: return "poured";
   }
   return "?";
 }
@@ -266,16 +268,22 @@ MotionSpec read_motion(const TableReader& r, bool servo_allowed) {
     }
   } else if (which == 2) {
     if (!servo_allowed) r.fail("servo", "a servo needs a plane or disk wall (it moves along the wall normal)");
-    auto t = *r.opt_table("servo", {"force", "pressure", "area", "gain", "max_speed"});
+    auto t = *r.opt_table("servo", {"force", "pressure", "area", "alpha", "max_speed", "ramp_time"});
     ServoSpec s;
+    s.where = t.here();
     const int f = t.exactly_one({"force", "pressure"});
     if (f == 0) {
-      s.target_force = t.number("force", Range::positive(), "N");
+      s.pressure = t.number("force", Range::positive(), "N");
+      s.by_force = true;
+      s.area = 1;
+      if (t.has("area")) t.fail("area", "applies only to pressure = ...; a force target needs no area");
     } else {
-      s.target_force = t.number("pressure", Range::positive(), "Pa") * t.number("area", Range::positive(), "m^2");
+      s.pressure = t.number("pressure", Range::positive(), "Pa");
+      s.area = t.opt_number("area", Range::positive(), "m^2").value_or(0);  // 0: resolved later
     }
-    s.gain = t.number("gain", Range::positive(), "m/(s N)");
+    s.alpha = t.number_or("alpha", 0.5, Range::open(0, 1), "-");
     s.max_speed = t.number("max_speed", Range::positive(), "m/s");
+    s.ramp_time = t.number_or("ramp_time", 0, Range::non_negative(), "s");
     m.motion.kind = walls::MotionKind::controlled;
     m.servo = s;
   } else if (which == 3) {
@@ -289,6 +297,91 @@ Vec3 unit_normal(const TableReader& r, const char* key) {
   const real_t l = norm(n);
   if (!(l > 0)) r.fail(key, "must not be the zero vector; expected a direction [-]");
   return n / l;
+}
+
+// An array of finite numbers in `range`; absent: empty.
+std::vector<real_t> number_list(const TableReader& r, std::string_view key, Range range, std::string_view unit, std::size_t min_size = 1) {
+  std::vector<real_t> out;
+  const toml::node* n = r.node(key);
+  if (!n) return out;
+  const auto* a = n->as_array();
+  const std::string exp = fmt::format("an array of at least {} numbers {} [{}]", min_size, range.text(), unit);
+  if (!a || a->size() < min_size) r.fail(key, "expected " + exp);
+  for (std::size_t k = 0; k < a->size(); ++k) {
+    const auto v = as_real(*a->get(k));
+    if (!v || !std::isfinite(*v) || !range.contains(*v)) r.fail(key, fmt::format("element {} is not valid; expected {}", k + 1, exp));
+    out.push_back(*v);
+  }
+  return out;
+}
+
+void require_increasing(const TableReader& r, std::string_view key, const std::vector<real_t>& v, bool strict) {
+  for (std::size_t k = 1; k < v.size(); ++k)
+    if (strict ? !(v[k] > v[k - 1]) : v[k] < v[k - 1])
+      r.fail(key, fmt::format("must {} (element {} does not)", strict ? "increase strictly" : "not decrease", k + 1));
+}
+
+DistributionSpec read_distribution(const TableReader& r) {
+  auto t = *r.opt_table("diameter_distribution", {"kind", "d_min", "d_max", "sizes", "passing", "fractions", "report_sizes"});
+  DistributionSpec d;
+  d.kind = t.choice("kind", {"uniform_number", "uniform_volume", "sieve", "mixture"});
+  auto only = [&](std::vector<std::string> keys) {
+    for (const std::string k : {"d_min", "d_max", "sizes", "passing", "fractions"})
+      if (t.has(k) && std::find(keys.begin(), keys.end(), k) == keys.end())
+        t.fail(k, fmt::format("does not apply to kind = \"{}\", which takes: {}", d.kind, join(keys)));
+  };
+  if (d.kind == "uniform_number" || d.kind == "uniform_volume") {
+    only({"d_min", "d_max"});
+    d.d_min = t.number("d_min", Range::positive(), "m");
+    d.d_max = t.number("d_max", Range::positive(), "m");
+    if (d.d_max < d.d_min) t.fail("d_max", "must not be less than d_min");
+  } else if (d.kind == "sieve") {
+    only({"sizes", "passing"});
+    if (!t.has("sizes")) t.fail_missing("sizes", "sieve sizes [m], increasing, e.g. [0.3e-3, 0.6e-3, 1.18e-3]");
+    if (!t.has("passing")) t.fail_missing("passing", "passing mass fractions [-] at the sizes, from 0 to 1");
+    d.sizes = number_list(t, "sizes", Range::positive(), "m", 2);
+    d.passing = number_list(t, "passing", Range::closed(0, 1), "-", 2);
+    require_increasing(t, "sizes", d.sizes, true);
+    require_increasing(t, "passing", d.passing, false);
+    if (d.passing.size() != d.sizes.size()) t.fail("passing", fmt::format("expected {} values, one per size", d.sizes.size()));
+    if (d.passing.front() != 0) t.fail("passing", "must start at 0 (nothing passes the smallest sieve)");
+    if (d.passing.back() != 1) t.fail("passing", "must end at 1 (everything passes the largest sieve)");
+    d.d_min = d.sizes.front();
+    d.d_max = d.sizes.back();
+  } else {
+    only({"fractions"});
+    const toml::node* n = t.node("fractions");
+    if (!n) t.fail_missing("fractions", "[{ d_min = .., d_max = .., mass_share = .. }, ...]");
+    const auto* a = n->as_array();
+    if (!a || a->empty()) t.fail("fractions", "expected a non-empty array of { d_min [m], d_max [m], mass_share [-] }");
+    for (std::size_t k = 0; k < a->size(); ++k) {
+      const auto* ft = a->get(k)->as_table();
+      if (!ft) t.fail("fractions", fmt::format("element {} is not a table {{ d_min, d_max, mass_share }}", k + 1));
+      TableReader fr(*ft, fmt::format("{}.fractions[{}]", t.path(), k + 1), {"d_min", "d_max", "mass_share"});
+      const real_t lo = fr.number("d_min", Range::positive(), "m"), hi = fr.number("d_max", Range::positive(), "m");
+      if (hi < lo) fr.fail("d_max", "must not be less than d_min");
+      d.fr_min.push_back(lo);
+      d.fr_max.push_back(hi);
+      d.fr_share.push_back(fr.number("mass_share", Range::positive(), "-"));
+    }
+    d.d_min = *std::min_element(d.fr_min.begin(), d.fr_min.end());
+    d.d_max = *std::max_element(d.fr_max.begin(), d.fr_max.end());
+  }
+  d.report_sizes = number_list(t, "report_sizes", Range::positive(), "m");
+  require_increasing(t, "report_sizes", d.report_sizes, true);
+  if (d.report_sizes.empty()) {
+    if (d.kind == "sieve") d.report_sizes = d.sizes;
+    else if (d.kind == "mixture") {
+      d.report_sizes = d.fr_min;
+      d.report_sizes.insert(d.report_sizes.end(), d.fr_max.begin(), d.fr_max.end());
+      std::sort(d.report_sizes.begin(), d.report_sizes.end());
+      d.report_sizes.erase(std::unique(d.report_sizes.begin(), d.report_sizes.end()), d.report_sizes.end());
+    } else {
+      for (int k = 0; k <= 4; ++k) d.report_sizes.push_back(d.d_min + (d.d_max - d.d_min) * k / 4);
+      d.report_sizes.erase(std::unique(d.report_sizes.begin(), d.report_sizes.end()), d.report_sizes.end());
+    }
+  }
+  return d;
 }
 
 WallSpec read_wall(const TableReader& r) {
@@ -352,6 +445,10 @@ void read_size(const TableReader& r, ParticleSourceSpec& s, bool range_allowed) 
   s.r_max = f * *hi;
 }
 
+const std::vector<std::string> source_keys{"file", "dump", "lattice", "random", "stage", "types", "material", "radius", "diameter",
+                                           "radius_range", "diameter_range", "diameter_distribution", "velocity", "count", "volume", "mass",
+                                           "max_attempts", "batch_every", "overlap_tolerance"};
+
 ParticleSourceSpec read_source(const toml::table& t, const std::string& path) {
   ParticleSourceSpec s;
   const std::vector<std::string> kinds{"file", "dump", "lattice", "random"};
@@ -365,8 +462,7 @@ ParticleSourceSpec read_source(const toml::table& t, const std::string& path) {
     }
   if (kind < 0) {
     // an unknown key may be a misspelt source ("lattise"): let the reader say so
-    TableReader probe(t, path, {"file", "dump", "lattice", "random", "stage", "types", "material", "radius", "diameter", "radius_range",
-                                "diameter_range", "velocity", "count", "volume", "max_attempts", "overlap_tolerance"});
+    TableReader probe(t, path, source_keys);
     throw InputError(fmt::format("{}: [{}] needs exactly one particle source: file = \"grains.csv\", dump = \"dump.liggghts\", "
                                  "lattice = {{ ... }} or random = {{ ... }}",
                                  where(t.source()), path));
@@ -377,7 +473,8 @@ ParticleSourceSpec read_source(const toml::table& t, const std::string& path) {
   if (s.kind == SourceKind::dump) keys.insert(keys.end(), {"types", "overlap_tolerance"});
   if (s.kind == SourceKind::lattice) keys.insert(keys.end(), {"material", "radius", "diameter", "velocity"});
   if (s.kind == SourceKind::random)
-    keys.insert(keys.end(), {"material", "radius", "diameter", "radius_range", "diameter_range", "velocity", "count", "volume", "max_attempts"});
+    keys.insert(keys.end(), {"material", "radius", "diameter", "radius_range", "diameter_range", "diameter_distribution", "velocity", "count",
+                             "volume", "mass", "max_attempts", "batch_every"});
   TableReader r(t, path, keys);
   s.where = r.here();
   s.stage = r.opt_string("stage").value_or("");
@@ -420,22 +517,67 @@ ParticleSourceSpec read_source(const toml::table& t, const std::string& path) {
       break;
     }
     case SourceKind::random: {
-      auto b = *r.opt_table("random", {"lo", "hi"});
-      s.lo = b.vec3("lo", "m");
-      s.hi = b.vec3("hi", "m");
-      for (int a = 0; a < 3; ++a)
-        if (!(s.hi[a] > s.lo[a])) b.fail("hi", fmt::format("must exceed lo along every axis (axis {} is not)", "xyz"[a]));
+      auto b = *r.opt_table("random", {"lo", "hi", "cylinder"});
       s.material = r.string("material");
-      read_size(r, s, true);
+      if (r.has("diameter_distribution")) {
+        r.at_most_one({"radius", "diameter", "radius_range", "diameter_range", "diameter_distribution"});
+        s.dist = read_distribution(r);
+        s.pour = true;
+      } else {
+        read_size(r, s, true);
+      }
+      const int region = b.exactly_one({"lo", "cylinder"});
+      if (region == 0) {
+        if (!b.has("hi")) b.fail_missing("hi", "the upper corner [x, y, z] [m] of the box region");
+        s.lo = b.vec3("lo", "m");
+        s.hi = b.vec3("hi", "m");
+        for (int a = 0; a < 3; ++a)
+          if (!(s.hi[a] > s.lo[a])) b.fail("hi", fmt::format("must exceed lo along every axis (axis {} is not)", "xyz"[a]));
+      } else {
+        if (b.has("hi")) b.fail("hi", "applies to a box region (lo, hi), not to a cylinder");
+        auto cy = *b.opt_table("cylinder", {"center", "radius", "z_min", "z_max"});
+        const auto c2 = number_list(cy, "center", Range::any(), "m", 2);
+        if (c2.size() != 2) cy.fail(c2.empty() ? "radius" : "center", "expected center = [x, y] [m], the axis of the vertical cylinder");
+        s.cylinder = true;
+        s.pour = true;
+        s.cyl_radius = cy.number("radius", Range::positive(), "m");
+        const real_t z0 = cy.number("z_min", Range::any(), "m"), z1 = cy.number("z_max", Range::any(), "m");
+        if (!(z1 > z0)) cy.fail("z_max", "must exceed z_min");
+        s.cyl_center = Vec3{c2[0], c2[1], z0};
+        s.cyl_height = z1 - z0;
+        s.lo = Vec3{c2[0] - s.cyl_radius, c2[1] - s.cyl_radius, z0};
+        s.hi = Vec3{c2[0] + s.cyl_radius, c2[1] + s.cyl_radius, z1};
+      }
+      const real_t d_big = s.pour && !s.dist.kind.empty() ? s.dist.d_max : 2 * s.r_max;
       for (int a = 0; a < 3; ++a)
-        if (s.hi[a] - s.lo[a] < 2 * s.r_max)
-          b.fail("hi", fmt::format("the region is narrower along {} ({:g} m) than the largest grain ({:g} m)", "xyz"[a], s.hi[a] - s.lo[a],
-                                   2 * s.r_max));
-      const int c = r.exactly_one({"count", "volume"});
+        if (s.hi[a] - s.lo[a] < d_big)
+          b.fail(region == 0 ? "hi" : "cylinder", fmt::format("the region is narrower along {} ({:g} m) than the largest grain ({:g} m)", "xyz"[a],
+                                                              s.hi[a] - s.lo[a], d_big));
+      const int c = r.exactly_one({"count", "volume", "mass"});
       if (c == 0) s.count = r.integer("count", 1, 50000000);
-      else s.volume = r.number("volume", Range::positive(), "m^3");
+      else if (c == 1) s.volume = r.number("volume", Range::positive(), "m^3");
+      else {
+        s.mass = r.number("mass", Range::positive(), "kg");
+        s.pour = true;
+      }
+      if (r.has("batch_every")) {
+        s.batch_every = r.number("batch_every", Range::positive(), "s");
+        s.pour = true;
+      }
       s.max_attempts = r.opt_integer("max_attempts", 1, INT64_MAX).value_or(0);
+      if (s.pour && s.max_attempts > 1000000) r.fail("max_attempts", "a pour tries at most 1000000 times per grain and batch");
       if (auto v = r.opt_vec3("velocity", "m/s")) s.velocity = *v;
+      if (s.pour && s.dist.kind.empty()) {  // radius, diameter or a range: uniform by number
+        s.dist.kind = "uniform_number";
+        s.dist.d_min = 2 * s.r_min;
+        s.dist.d_max = 2 * s.r_max;
+        s.dist.report_sizes = {s.dist.d_min, 0.5 * (s.dist.d_min + s.dist.d_max), s.dist.d_max};
+        s.dist.report_sizes.erase(std::unique(s.dist.report_sizes.begin(), s.dist.report_sizes.end()), s.dist.report_sizes.end());
+      }
+      if (s.pour) {
+        s.r_min = 0.5 * s.dist.d_min;
+        s.r_max = 0.5 * s.dist.d_max;
+      }
       break;
     }
   }
@@ -448,13 +590,25 @@ StageSpec read_stage(const TableReader& r, const CaseConfig& c) {
   s.name = r.string("name");
   if (s.name.empty()) r.fail("name", "expected a non-empty name");
   s.kind = r.opt_string("kind").value_or("");
-  const std::vector<std::string> ends{"time", "steps", "kinetic_energy_below", "wall_force_above", "wall_pressure_above", "wall_displacement"};
+  const std::vector<std::string> ends{"time",           "steps",           "kinetic_energy_below", "wall_force_above", "wall_pressure_above",
+                                      "wall_displacement", "kinetic_energy_per_grain_below"};
   const int k = r.at_most_one(ends);
-  if (k < 0)
-    throw InputError(fmt::format("{}: stage '{}' has no end condition; give exactly one of: {} (e.g. time = 0.5 for 0.5 s)", r.here(),
-                                 s.name, join(ends)));
-  s.end = static_cast<EndKind>(k);
+  if (r.has("poured")) {
+    const auto* b = r.node("poured")->as_boolean();
+    if (!b || !b->get()) r.fail("poured", "expected poured = true (the stage ends only once every pour has inserted all its grains)");
+    s.poured = true;
+  }
+  if (k < 0 && !s.poured)
+    throw InputError(fmt::format("{}: stage '{}' has no end condition; give exactly one of: {} (e.g. time = 0.5 for 0.5 s), or poured = true",
+                                 r.here(), s.name, join(ends)));
+  s.end = k < 0 ? EndKind::poured : static_cast<EndKind>(k);
+  if (s.poured && (s.end == EndKind::time || s.end == EndKind::steps))
+    r.fail("poured", fmt::format("combines only with a condition (e.g. kinetic_energy_per_grain_below), not with {}", to_string(s.end)));
   switch (s.end) {
+    case EndKind::poured: break;
+    case EndKind::kinetic_energy_per_grain_below:
+      s.value = r.number("kinetic_energy_per_grain_below", Range::positive(), "J");
+      break;
     case EndKind::time: s.value = r.number("time", Range::positive(), "s"); break;
     case EndKind::steps: s.value = static_cast<real_t>(r.integer("steps", 1, INT64_MAX / 2)); break;
     case EndKind::kinetic_energy_below: s.value = r.number("kinetic_energy_below", Range::positive(), "J"); break;
@@ -482,7 +636,13 @@ StageSpec read_stage(const TableReader& r, const CaseConfig& c) {
   const bool conditional = s.end != EndKind::time && s.end != EndKind::steps;
   for (const char* key : {"min_time", "max_time"})
     if (!conditional && r.has(key)) r.fail(key, fmt::format("applies only to stages that end on a condition, not on {}", to_string(s.end)));
-  if (s.end != EndKind::kinetic_energy_below && r.has("check_every")) r.fail("check_every", "applies only to kinetic_energy_below");
+  const bool ke = s.end == EndKind::kinetic_energy_below || s.end == EndKind::kinetic_energy_per_grain_below;
+  if (!ke && r.has("check_every")) r.fail("check_every", "applies only to kinetic_energy_below and kinetic_energy_per_grain_below");
+  s.remove_above = r.opt_number("remove_above", Range::any(), "m");
+  if (auto by = r.opt_choice("remove_by", {"center", "top"})) {
+    if (!s.remove_above) r.fail("remove_by", "applies only together with remove_above");
+    s.remove_by_top = *by == "top";
+  }
   s.min_time = r.number_or("min_time", 0, Range::non_negative(), "s");
   s.max_time = r.opt_number("max_time", Range::positive(), "s");
   if (s.max_time && *s.max_time < s.min_time) r.fail("max_time", "must not be less than min_time");
@@ -555,7 +715,8 @@ CaseConfig parse_tree(toml::table& root, const std::string& text, const std::str
   if (c.name.empty()) c.name = "case";
   for (const auto& ov : overrides) apply_override(root, ov);
 
-  const TableReader top(root, "", {"title", "simulation", "domain", "contact", "material", "material_pair", "wall", "particles", "stage", "output"});
+  const TableReader top(root, "", {"title", "simulation", "domain", "contact", "material", "material_pair", "wall", "particles", "stage", "output",
+                                   "oedometer", "track"});
   c.title = top.opt_string("title").value_or("");
   auto section = [&](const char* name, std::vector<std::string> keys, bool required) -> std::optional<TableReader> {
     const toml::node* n = root.get(name);
@@ -605,6 +766,56 @@ CaseConfig parse_tree(toml::table& root, const std::string& text, const std::str
     }
   }
 
+  const WallSpec* oedo_top = nullptr;
+  if (auto o = section("oedometer", {"top", "bottom", "side", "radius", "height", "start", "target_pressure", "load_steps", "drop_threshold",
+                                     "inertial_limit", "balance_limit", "min_pressure", "tangent_window"},
+                       false)) {
+    OedometerSpec e;
+    e.where = o->here();
+    auto wall_ref = [&](const char* key, bool required, const std::vector<std::string>& types) -> int {
+      if (!required && !o->has(key)) return -1;
+      const std::string n = o->string(key);
+      std::vector<std::string> names;
+      for (const auto& w : c.walls) names.push_back(w.name);
+      check_ref(*o, key, n, names, "[[wall]]");
+      const int idx = static_cast<int>(std::find(names.begin(), names.end(), n) - names.begin());
+      const WallSpec& w = c.walls[static_cast<std::size_t>(idx)];
+      if (std::find(types.begin(), types.end(), w.type) == types.end())
+        o->fail(key, fmt::format("wall '{}' is a {}; expected a {}", n, w.type, join(types)));
+      return idx;
+    };
+    e.top_wall = wall_ref("top", true, {"plane", "disk"});
+    e.bottom_wall = wall_ref("bottom", true, {"plane", "disk"});
+    e.side_wall = wall_ref("side", false, {"cylinder"});
+    if (e.top_wall == e.bottom_wall) o->fail("bottom", "must be another wall than top");
+    e.top = c.walls[static_cast<std::size_t>(e.top_wall)].name;
+    e.bottom = c.walls[static_cast<std::size_t>(e.bottom_wall)].name;
+    if (e.side_wall >= 0) e.side = c.walls[static_cast<std::size_t>(e.side_wall)].name;
+    if (e.side_wall >= 0) e.radius = c.walls[static_cast<std::size_t>(e.side_wall)].radius;
+    if (auto r = o->opt_number("radius", Range::positive(), "m")) e.radius = *r;
+    if (e.radius == 0) o->fail_missing("radius", "the cell radius R [m] (the plate area is pi R^2), or a side = cylinder wall");
+    e.height = o->number_or("height", 0, Range::positive(), "m");
+    e.start = o->opt_string("start").value_or("");
+    e.target_pressure = o->number_or("target_pressure", 0, Range::positive(), "Pa");
+    e.load_steps = number_list(*o, "load_steps", Range::positive(), "Pa");
+    require_increasing(*o, "load_steps", e.load_steps, true);
+    e.drop_threshold = o->number_or("drop_threshold", 0.02, Range::open(0, 1), "-");
+    e.inertial_limit = o->number_or("inertial_limit", 1e-3, Range::positive(), "-");
+    e.balance_limit = o->number_or("balance_limit", 0.05, Range::positive(), "-");
+    real_t largest = e.target_pressure;
+    for (real_t p : e.load_steps) largest = std::max(largest, p);
+    e.min_pressure = o->number_or("min_pressure", 0.01 * largest, Range::non_negative(), "Pa");
+    e.tangent_window = static_cast<int>(o->opt_integer("tangent_window", 1, 1000).value_or(5));
+    c.oedometer = e;
+    oedo_top = &c.walls[static_cast<std::size_t>(e.top_wall)];
+  }
+  (void)oedo_top;
+  // the plate area of a wall of the [oedometer] [m^2], 0 for another wall
+  auto oedo_area = [&](const std::string& wall) -> real_t {
+    if (!c.oedometer || (wall != c.oedometer->top && wall != c.oedometer->bottom)) return 0;
+    return pi * c.oedometer->radius * c.oedometer->radius;
+  };
+
   const auto stages = table_array(root, "stage");
   if (stages.empty())
     throw InputError(fmt::format("{}: no [[stage]]; a case needs at least one stage, e.g.\n  [[stage]]\n  name = \"settle\"\n  time = 0.5", path));
@@ -612,7 +823,8 @@ CaseConfig parse_tree(toml::table& root, const std::string& text, const std::str
   for (std::size_t k = 0; k < stages.size(); ++k) {
     TableReader r(*stages[k], indexed("stage", k),
                   {"name", "kind", "time", "steps", "kinetic_energy_below", "wall_force_above", "wall_pressure_above", "wall_displacement",
-                   "min_time", "max_time", "check_every", "gravity", "walls"});
+                   "kinetic_energy_per_grain_below", "poured", "min_time", "max_time", "check_every", "gravity", "walls", "remove_above",
+                   "remove_by"});
     c.stages.push_back(read_stage(r, c));
     StageSpec& s = c.stages.back();
     if (std::find(stage_names.begin(), stage_names.end(), s.name) != stage_names.end())
@@ -630,7 +842,9 @@ CaseConfig parse_tree(toml::table& root, const std::string& text, const std::str
           if (std::find(names.begin(), names.end(), s.wall) != names.end()) w = &ws;
         }
         if (w->type == "cylinder") t.fail("wall", "pressure on a cylinder is not measured (its net force is not its pressure); use a plane or disk");
-        if (s.area == 0 && w->type != "disk") t.fail_missing("area", "the loaded area [m^2] (only a disk has an area of its own)");
+        if (s.area == 0) s.area = oedo_area(s.wall);
+        if (s.area == 0 && w->type != "disk")
+          t.fail_missing("area", "the loaded area [m^2] (only a disk, or the top or bottom of the [oedometer], has an area of its own)");
         if (s.area == 0) s.area = pi * w->radius * w->radius;
       }
     }
@@ -642,9 +856,7 @@ CaseConfig parse_tree(toml::table& root, const std::string& text, const std::str
   for (std::size_t k = 0; k < sources.size(); ++k) {
     c.sources.push_back(read_source(*sources[k], indexed("particles", k)));
     ParticleSourceSpec& s = c.sources.back();
-    TableReader r(*sources[k], indexed("particles", k),
-                  {"file", "dump", "lattice", "random", "stage", "types", "material", "radius", "diameter", "radius_range", "diameter_range",
-                   "velocity", "count", "volume", "max_attempts", "overlap_tolerance"});
+    TableReader r(*sources[k], indexed("particles", k), source_keys);
     if (!s.material.empty()) check_ref(r, "material", s.material, mat_names, "[[material]]");
     for (const auto& m : s.types) check_ref(r, "types", m, mat_names, "[[material]]");
     if (!s.stage.empty()) check_ref(r, "stage", s.stage, stage_names, "[[stage]]");
@@ -655,6 +867,71 @@ CaseConfig parse_tree(toml::table& root, const std::string& text, const std::str
     for (const auto& m : c.materials)
       if (m.m.name == s.material && m.m.rigid)
         throw InputError(fmt::format("{}: grains of material '{}', which is rigid; a rigid material is for walls only", s.where, s.material));
+  }
+
+  for (auto& s : c.sources)
+    if (s.mass > 0) {
+      for (const auto& m : c.materials)
+        if (m.m.name == s.material) s.volume = s.mass / m.m.density;
+    }
+
+  // servo areas: given, else the [oedometer] plate area, else a disk's own
+  auto resolve_servo = [&](MotionSpec& m, const std::string& wall) {
+    if (!m.servo || m.servo->area > 0) return;
+    m.servo->area = oedo_area(wall);
+    if (m.servo->area == 0)
+      for (const auto& w : c.walls)
+        if (w.name == wall && w.type == "disk") m.servo->area = pi * w.radius * w.radius;
+    if (m.servo->area == 0)
+      throw InputError(fmt::format("{}: servo on wall '{}' needs area = A [m^2]: the loaded area (only a disk, or the top or bottom of the "
+                                   "[oedometer], has an area of its own)",
+                                   m.servo->where, wall));
+  };
+  for (auto& w : c.walls) resolve_servo(w.motion, w.name);
+  for (auto& st : c.stages)
+    for (auto& m : st.walls) resolve_servo(m.motion, m.wall);
+
+  if (c.oedometer) {
+    OedometerSpec& e = *c.oedometer;
+    const TableReader o(*root.get("oedometer")->as_table(), "oedometer", {"top", "bottom", "side", "radius", "height", "start", "target_pressure",
+                                                                           "load_steps", "drop_threshold", "inertial_limit", "balance_limit",
+                                                                           "min_pressure", "tangent_window"});
+    if (!e.start.empty()) check_ref(o, "start", e.start, stage_names, "[[stage]]");
+    else {
+      for (const auto& st : c.stages) {
+        for (const auto& m : st.walls)
+          if (m.wall == e.top && m.motion.motion.kind != walls::MotionKind::fixed && e.start.empty()) e.start = st.name;
+      }
+      if (e.start.empty())
+        o.fail_missing("start", "the stage whose start is the reference of the compression (u = 0, e0); no stage moves the top wall");
+    }
+  }
+
+  const auto tracks = table_array(root, "track");
+  for (std::size_t k = 0; k < tracks.size(); ++k) {
+    TableReader r(*tracks[k], indexed("track", k), {"name", "ids", "nearest", "neighbours", "stage"});
+    TrackSpec t;
+    t.where = r.here();
+    t.name = r.opt_string("name").value_or(k == 0 ? "tracked" : fmt::format("tracked_{}", k + 1));
+    if (t.name.empty() || t.name.find_first_of("/\\. ") != std::string::npos)
+      r.fail("name", "expected a plain file stem (no '/', '.', spaces); the output is NAME.csv");
+    for (const auto& u : c.tracks)
+      if (u.name == t.name) r.fail("name", "is used by two [[track]] blocks; names must be unique");
+    const int which = r.exactly_one({"ids", "nearest"});
+    if (which == 0) {
+      const auto v = number_list(r, "ids", Range::non_negative(), "-");
+      for (real_t x : v) {
+        if (x != std::floor(x)) r.fail("ids", "expected grain ids (integers >= 0, as in particles_final.csv)");
+        t.ids.push_back(static_cast<std::int64_t>(x));
+      }
+      if (r.has("neighbours")) r.fail("neighbours", "applies only to nearest = [x, y, z]");
+    } else {
+      t.nearest = r.vec3("nearest", "m");
+      t.neighbours = static_cast<int>(r.opt_integer("neighbours", 0, 1000).value_or(4));
+    }
+    t.stage = r.opt_string("stage").value_or("");
+    if (!t.stage.empty()) check_ref(r, "stage", t.stage, stage_names, "[[stage]]");
+    c.tracks.push_back(t);
   }
 
   if (auto o = section("output", {"dir", "series_every", "series_steps", "vtk", "vtk_every", "vtk_steps", "vtk_contacts", "vtk_binary",

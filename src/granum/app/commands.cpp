@@ -80,6 +80,9 @@ std::string describe_end(const StageSpec& s) {
     case EndKind::wall_force_above: return fmt::format("when the force ({}) on {} exceeds {:g} N", s.component, s.wall, s.value);
     case EndKind::wall_pressure_above: return fmt::format("when the pressure on {} exceeds {:g} Pa", s.wall, s.value);
     case EndKind::wall_displacement: return fmt::format("when {} has moved {:g} m", s.wall, s.value);
+    case EndKind::kinetic_energy_per_grain_below:
+      return fmt::format("when the kinetic energy per grain is below {:g} J{}", s.value, s.poured ? " and all grains are poured" : "");
+    case EndKind::poured: return "when all grains are poured";
   }
   return {};
 }

@@ -126,4 +126,39 @@ InsertionResult random_particles(const ParticleSourceSpec& s, int material, cons
   return res;
 }
 
+generate::SizeDistribution make_distribution(const DistributionSpec& d) {
+  if (d.kind == "uniform_number") return generate::SizeDistribution::uniform_number(d.d_min, d.d_max);
+  if (d.kind == "uniform_volume") return generate::SizeDistribution::uniform_volume(d.d_min, d.d_max);
+  if (d.kind == "sieve") return generate::SizeDistribution::sieve(d.sizes, d.passing);
+  std::vector<generate::Fraction> f;
+  for (std::size_t k = 0; k < d.fr_min.size(); ++k) f.push_back({d.fr_min[k], d.fr_max[k], d.fr_share[k]});
+  return generate::SizeDistribution::mixture(f);
+}
+
+std::vector<real_t> pour_diameters(const ParticleSourceSpec& s, std::uint64_t seed, std::uint64_t stream) {
+  const generate::SizeDistribution dist = make_distribution(s.dist);
+  if (s.count > 0) return generate::draw_count(dist, static_cast<std::size_t>(s.count), seed, stream);
+  return generate::draw_to_volume(dist, s.volume, seed, stream);
+}
+
+generate::PourConfig pour_config(const ParticleSourceSpec& s, int material, std::uint64_t seed, std::uint64_t stream) {
+  generate::PourConfig c;
+  if (s.cylinder) {
+    c.region.kind = generate::Region::Kind::cylinder;
+    c.region.center = s.cyl_center;
+    c.region.radius = s.cyl_radius;
+    c.region.height = s.cyl_height;
+  } else {
+    c.region.kind = generate::Region::Kind::box;
+    c.region.lo = s.lo;
+    c.region.hi = s.hi;
+  }
+  c.material = material;
+  c.velocity = s.velocity;
+  c.seed = seed;
+  c.stream = stream + 0x5000;  // placement draws, apart from the diameter draws
+  c.max_attempts = s.max_attempts > 0 ? static_cast<int>(s.max_attempts) : 200;
+  return c;
+}
+
 }  // namespace granum::app

@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "granum/app/case_config.hpp"
+#include "granum/generate/pour.hpp"
+#include "granum/generate/size_distribution.hpp"
 #include "granum/sim/simulation.hpp"
 
 namespace granum::app {
@@ -27,5 +29,14 @@ struct InsertionResult {
 // `stream` distinguishes sources; the existing grains and walls of `sim` are avoided.
 InsertionResult random_particles(const ParticleSourceSpec& s, int material, const sim::Simulation& sim, std::uint64_t seed,
                                  std::uint64_t stream);
+
+// A pour source (ParticleSourceSpec::pour): its size distribution, the diameters drawn up front
+// (to the volume or mass, or the count) from the stream of the source, and the Pour that places
+// them in batches.
+generate::SizeDistribution make_distribution(const DistributionSpec& d);
+std::vector<real_t> pour_diameters(const ParticleSourceSpec& s, std::uint64_t seed, std::uint64_t stream);
+generate::PourConfig pour_config(const ParticleSourceSpec& s, int material, std::uint64_t seed, std::uint64_t stream);
+// The stream of source k (one per source, so that adding a source leaves the others' grains unchanged).
+inline std::uint64_t source_stream(std::size_t k) { return 0x9a11u + k; }
 
 }  // namespace granum::app

@@ -5,6 +5,9 @@
 #include <fmt/format.h>
 
 #include "granum/app/json_writer.hpp"
+#include "granum/app/particle_insertion.hpp"
+#include "granum/generate/size_distribution.hpp"
+#include "granum/measure/oedometer_analysis.hpp"
 
 namespace granum::app {
 
@@ -12,6 +15,15 @@ std::string series_header(const sim::Simulation& sim) {
   std::string h = "time [s],step [-],kinetic_energy [J],rotational_energy [J],contacts [-],coordination [-],max_overlap [-]";
   for (const auto& w : sim.walls())
     for (const char* q : {"fx [N]", "fy [N]", "fz [N]", "x [m]", "y [m]", "z [m]"}) h += fmt::format(",wall.{}.{}", w.name, q);
+  return h;
+}
+
+std::string oedometer_header() {
+  std::string h;
+  for (const char* q : {"p_top [Pa]", "p_bottom [Pa]", "sigma_r [Pa]", "k0 [-]", "f_side_z [N]", "weight [N]", "height [m]", "displacement [m]",
+                        "strain [-]", "void_ratio [-]", "void_ratio_eq2 [-]", "porosity [-]", "inertial_number [-]", "balance [-]", "grains [-]",
+                        "grain_volume [m^3]"})
+    h += fmt::format(",oedo.{}", q);
   return h;
 }
 
@@ -30,7 +42,9 @@ void motion_json(JsonWriter& j, const MotionSpec& m) {
       j.end_array();
       break;
     case walls::MotionKind::controlled:
-      j.value("kind", "servo").value("target_force", m.servo->target_force).value("gain", m.servo->gain).value("max_speed", m.servo->max_speed);
+      j.value("kind", "servo").value(m.servo->by_force ? "force" : "pressure", m.servo->pressure);
+      if (!m.servo->by_force) j.value("area", m.servo->area);
+      j.value("alpha", m.servo->alpha).value("max_speed", m.servo->max_speed).value("ramp_time", m.servo->ramp_time);
       break;
   }
   j.end_object();
@@ -101,9 +115,35 @@ void write_case_json(JsonWriter& j, const CaseConfig& c) {
       j.vec("origin", p.origin.x, p.origin.y, p.origin.z).vec("spacing", p.spacing.x, p.spacing.y, p.spacing.z)
           .vec("counts", p.counts[0], p.counts[1], p.counts[2]).value("radius", p.r_min);
     if (p.kind == SourceKind::random) {
-      j.vec("lo", p.lo.x, p.lo.y, p.lo.z).vec("hi", p.hi.x, p.hi.y, p.hi.z).vec("radius_range", p.r_min, p.r_max, 0);
+      if (p.cylinder) {
+        j.begin_object("cylinder").vec("center", p.cyl_center.x, p.cyl_center.y, 0).value("radius", p.cyl_radius);
+        j.value("z_min", p.cyl_center.z).value("z_max", p.cyl_center.z + p.cyl_height).end_object();
+      } else {
+        j.vec("lo", p.lo.x, p.lo.y, p.lo.z).vec("hi", p.hi.x, p.hi.y, p.hi.z);
+      }
+      j.vec("radius_range", p.r_min, p.r_max, 0);
       if (p.count) j.value("count", p.count);
       else j.value("volume", p.volume);
+      if (p.mass > 0) j.value("mass", p.mass);
+      j.value("pour", p.pour);
+      if (p.pour) {
+        j.value("batch_every", p.batch_every).begin_object("diameter_distribution").value("kind", p.dist.kind);
+        j.value("d_min", p.dist.d_min).value("d_max", p.dist.d_max);
+        if (p.dist.kind == "sieve") {
+          j.begin_array("sizes");
+          for (double v : p.dist.sizes) j.value({}, v);
+          j.end_array().begin_array("passing");
+          for (double v : p.dist.passing) j.value({}, v);
+          j.end_array();
+        }
+        if (p.dist.kind == "mixture") {
+          j.begin_array("fractions");
+          for (std::size_t k = 0; k < p.dist.fr_min.size(); ++k)
+            j.begin_object().value("d_min", p.dist.fr_min[k]).value("d_max", p.dist.fr_max[k]).value("mass_share", p.dist.fr_share[k]).end_object();
+          j.end_array();
+        }
+        j.end_object();
+      }
     }
     j.end_object();
   }
@@ -117,6 +157,8 @@ void write_case_json(JsonWriter& j, const CaseConfig& c) {
     if (s.max_time) j.value("max_time", *s.max_time);
     if (s.end == EndKind::kinetic_energy_below) j.value("check_every", s.check_every);
     if (s.gravity) j.vec("gravity", s.gravity->x, s.gravity->y, s.gravity->z);
+    if (s.poured) j.value("poured", true);
+    if (s.remove_above) j.value("remove_above", *s.remove_above).value("remove_by", s.remove_by_top ? "top" : "center");
     j.begin_array("walls");
     for (const auto& m : s.walls) {
       j.begin_object().value("wall", m.wall);
@@ -137,8 +179,119 @@ void write_case_json(JsonWriter& j, const CaseConfig& c) {
   if (o.checkpoint_every) j.value("checkpoint_every", *o.checkpoint_every);
   if (o.checkpoint_steps) j.value("checkpoint_steps", *o.checkpoint_steps);
   j.value("checkpoint_keep", o.checkpoint_keep).end_object();
+  if (c.oedometer) {
+    const OedometerSpec& e = *c.oedometer;
+    j.begin_object("oedometer").value("top", e.top).value("bottom", e.bottom).value("side", e.side).value("radius", e.radius);
+    j.value("height", e.height).value("start", e.start).value("target_pressure", e.target_pressure).begin_array("load_steps");
+    for (double v : e.load_steps) j.value({}, v);
+    j.end_array().value("drop_threshold", e.drop_threshold).value("inertial_limit", e.inertial_limit).value("balance_limit", e.balance_limit);
+    j.value("min_pressure", e.min_pressure).value("tangent_window", e.tangent_window).end_object();
+  }
+  j.begin_array("track");
+  for (const auto& t : c.tracks) {
+    j.begin_object().value("name", t.name).value("stage", t.stage);
+    if (t.nearest) j.vec("nearest", t.nearest->x, t.nearest->y, t.nearest->z).value("neighbours", t.neighbours);
+    else {
+      j.begin_array("ids");
+      for (auto id : t.ids) j.value({}, id);
+      j.end_array();
+    }
+    j.end_object();
+  }
+  j.end_array();
   j.end_object();
 }
+
+namespace {
+
+// The pours: requested against drawn and inserted (N, volume, mass, passing at the report sizes).
+void pours_json(JsonWriter& j, const CaseConfig& c, const RunnerState& st) {
+  j.begin_array("pours");
+  for (const auto& p : st.pours) {
+    const ParticleSourceSpec& s = c.sources[p.source];
+    double density = 0;
+    for (const auto& m : c.materials)
+      if (m.m.name == s.material) density = m.m.density;
+    const auto dist = make_distribution(s.dist);
+    const auto drawn = pour_diameters(s, c.simulation.seed, source_stream(p.source));
+    double v = 0;
+    for (double d : drawn) v += pi / 6 * d * d * d;
+    const auto passing = generate::realised_passing(drawn, s.dist.report_sizes);
+    j.begin_object().value("particles_block", static_cast<std::int64_t>(p.source + 1)).value("kind", s.dist.kind);
+    j.begin_object("requested");
+    if (s.count > 0) j.value("count", s.count);
+    else j.value("volume", s.volume).value("mass", s.volume * density);
+    j.value("expected_count", s.count > 0 ? static_cast<double>(s.count) : s.volume / (pi / 6 * dist.mean_d3()));
+    j.end_object().begin_object("realised").value("count", static_cast<std::int64_t>(drawn.size())).value("volume", v).value("mass", v * density);
+    j.value("inserted", p.inserted).value("remaining", static_cast<std::int64_t>(p.remaining.size())).end_object();
+    j.begin_array("passing");
+    for (std::size_t k = 0; k < passing.size(); ++k)
+      j.begin_object().value("size", s.dist.report_sizes[k]).value("requested", dist.passing_mass(s.dist.report_sizes[k])).value("realised", passing[k]).end_object();
+    j.end_array().end_object();
+  }
+  j.end_array();
+}
+
+void oedometer_json(JsonWriter& j, const CaseConfig& c, const RunnerState& st, const sim::Simulation& sim) {
+  const OedometerSpec& e = *c.oedometer;
+  const OedometerRecord& r = st.oedo;
+  j.begin_object("oedometer").value("started", r.started);
+  if (!r.started) {
+    j.end_object();
+    return;
+  }
+  const double area = pi * e.radius * e.radius;
+  j.value("area", area).value("start_stage", e.start).value("t_start", r.t0).value("grains", r.grains).value("grain_volume", r.grain_volume);
+  j.value("grain_mass", r.grain_mass).value("plate_gap_start", r.h0).value("height_reference", r.h_ref).value("height_occupied", r.h_occupied);
+  j.value("e0_occupied", r.e0_occupied).value("e0_cylinder", r.e0_cylinder);
+  if (!r.curve.empty()) {
+    const CurveRecord& last = r.curve.back();
+    j.value("final_time", last.time).value("final_p_top", last.p_top).value("final_displacement", last.displacement).value("final_strain", last.strain);
+    j.value("final_void_ratio", last.void_ratio).value("final_void_ratio_eq2", last.void_ratio_eq2);
+    double p_max = 0, u_max = 0;
+    for (const auto& cv : r.curve) {
+      p_max = std::max(p_max, cv.p_top);
+      u_max = std::max(u_max, cv.displacement);
+    }
+    j.value("max_p_top", p_max).value("max_displacement", u_max);
+  }
+  if (e.target_pressure > 0) {
+    j.begin_object("target").value("pressure", e.target_pressure).value("reached", r.target_reached);
+    if (r.target_reached)
+      j.value("time", r.target.time).value("time_after_start", r.target.time - r.t0).value("p_top", r.target.p_top)
+          .value("displacement", r.target.displacement).value("strain", r.target.strain).value("void_ratio_eq2", r.target.void_ratio_eq2)
+          .value("void_ratio", r.target.void_ratio);
+    j.end_object();
+  }
+  std::vector<measure::CurvePoint> pts;
+  for (const auto& cv : r.curve) pts.push_back({cv.time, cv.strain, cv.p_top, cv.void_ratio_eq2});
+  j.begin_array("load_steps");
+  for (const auto& s : measure::load_steps(pts, e.load_steps, r.e0_cylinder))
+    j.begin_object().value("p_from", s.p_from).value("p_to", s.p_to).value("e_from", s.e_from).value("e_to", s.e_to).value("e_oed", s.e_oed).end_object();
+  j.end_array();
+  // pressure drops of the loading stages (those in which the plate moved in)
+  j.begin_array("pressure_drops");
+  std::int64_t drops = 0;
+  for (std::uint32_t stage = 0; stage < c.stages.size(); ++stage) {
+    std::vector<measure::CurvePoint> sp;
+    for (const auto& cv : r.curve)
+      if (cv.stage == stage) sp.push_back({cv.time, cv.strain, cv.p_top, cv.void_ratio_eq2});
+    if (sp.size() < 3 || !(sp.back().strain > sp.front().strain)) continue;
+    for (const auto& d : measure::pressure_drops(sp, e.drop_threshold)) {
+      if (d.p_before < e.min_pressure) continue;
+      j.begin_object().value("stage", c.stages[stage].name).value("time", d.time).value("p_before", d.p_before).value("size", d.size).end_object();
+      ++drops;
+    }
+  }
+  j.end_array().value("pressure_drop_count", drops);
+  j.value("max_inertial_number", r.max_inertial).value("rows_above_inertial_limit", r.rows_inertial);
+  j.value("max_balance", r.max_balance).value("rows_above_balance_limit", r.rows_balance);
+  j.value("quasi_static", r.rows_inertial == 0 && r.rows_balance == 0);
+  j.value("grains_now", static_cast<std::int64_t>(sim.particles().n_owned()));
+  j.end_object();
+}
+
+}  // namespace
 
 std::string run_json(const CaseConfig& c, const BuiltCase& b, const RunnerState& st, const RunTimings& t, const std::string& status,
                      const std::string& message, const std::string& command_line, const std::string& last_checkpoint) {
@@ -179,6 +332,20 @@ std::string run_json(const CaseConfig& c, const BuiltCase& b, const RunnerState&
     j.begin_object().value("name", w.name).vec("force", w.force.x, w.force.y, w.force.z).vec("point", w.point.x, w.point.y, w.point.z)
         .vec("displacement", w.displacement.x, w.displacement.y, w.displacement.z).end_object();
   j.end_array().end_object();
+  j.begin_object("grains").value("now", static_cast<std::int64_t>(sim.particles().n_owned()));
+  std::int64_t inserted = 0;
+  for (const auto& p : st.pours) inserted += p.inserted;
+  j.value("poured", inserted).value("removed", st.removed).value("removed_volume", st.removed_volume).value("removed_mass", st.removed_mass);
+  j.end_object();
+  pours_json(j, c, st);
+  if (c.oedometer) oedometer_json(j, c, st, sim);
+  j.begin_array("tracked");
+  for (std::size_t k = 0; k < c.tracks.size() && k < st.track_ids.size(); ++k) {
+    j.begin_object().value("name", c.tracks[k].name).value("file", c.tracks[k].name + ".csv").begin_array("ids");
+    for (auto id : st.track_ids[k]) j.value({}, id);
+    j.end_array().end_object();
+  }
+  j.end_array();
   j.end_object();
   return j.str();
 }

@@ -18,6 +18,8 @@ struct RunTimings {
 
 // `time [s],step [-],kinetic_energy [J],...,wall.NAME.fx [N],...,wall.NAME.z [m]`
 std::string series_header(const sim::Simulation& sim);
+// The columns an [oedometer] adds (docs/oedometer.md), each with its unit; starts with a comma.
+std::string oedometer_header();
 
 std::string run_json(const CaseConfig& c, const BuiltCase& b, const RunnerState& st, const RunTimings& t, const std::string& status,
                      const std::string& message, const std::string& command_line, const std::string& last_checkpoint);

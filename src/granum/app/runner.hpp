@@ -43,6 +43,7 @@ class Runner {
   // the run's earlier outputs are in `from_dir` (series.csv and events.csv are taken up to the
   // checkpoint's step).
   void resume(RunnerState s, const std::filesystem::path& from_dir, const std::filesystem::path& checkpoint);
+  // (tracked grains' files of the earlier segment are adopted up to the checkpoint's step too)
 
   // Throws BlowUpError from the engine (after writing run.json and the logs).
   RunOutcome run();
@@ -57,6 +58,19 @@ class Runner {
   std::string check_end(const StageSpec& s) const;
   void end_stage(const std::string& reason);
   void apply_servos();
+  // pours (generate::Pour): start those of the stage, run the batches that are due
+  void start_pours(const std::string& stage);
+  void run_pours();
+  void pour_batch(PourRecord& p);
+  void level(const StageSpec& s);
+  void pick_tracks(const std::string& stage);
+  void start_oedometer();
+  std::string oedometer_columns();
+  void track_rows();
+  void stage_drops(std::uint32_t stage);
+  void write_oedometer_curve();
+  bool all_poured() const;
+  double top_displacement() const;  // top plate along its normal (into the sample) [m]
   void write_outputs(bool force);
   void series_row();
   void vtk_frame();
@@ -79,6 +93,8 @@ class Runner {
   std::unique_ptr<io::VtkSeries> vtk_;
   Progress progress_;
   std::vector<std::optional<ServoSpec>> servo_;  // per sim wall, from the [[wall]] and started stages
+  std::vector<CsvLog> tracks_;                   // per [[track]], open once picked
+  int oedo_top_ = -1, oedo_bottom_ = -1, oedo_side_ = -1;  // sim wall indices
   std::chrono::steady_clock::time_point t0_;
   double last_flush_ = 0, last_ckpt_wall_ = 0, stage_wall0_ = 0;
   std::int64_t stage_wall_step0_ = 0, segment_step0_ = 0;

@@ -8,7 +8,7 @@ namespace granum::app {
 
 namespace {
 
-constexpr std::uint32_t kMagic = 0x47525331;  // "GRS1"
+constexpr std::uint32_t kMagic = 0x47525332;  // "GRS2"
 
 struct Out {
   std::vector<std::uint8_t> b;
@@ -98,6 +98,48 @@ std::vector<std::uint8_t> encode(const RunnerState& s) {
     o.str(r.end_reason);
   }
   o.str(s.out_dir);
+  o.u64(s.pours.size());
+  for (const auto& p : s.pours) {
+    o.u64(p.source);
+    o.u64(p.remaining.size());
+    for (double d : p.remaining) o.f64(d);
+    o.u64(p.counter);
+    o.i64(p.inserted);
+    o.i64(p.drawn);
+    o.f64(p.t0);
+    o.i64(p.next_batch);
+  }
+  o.i64(s.removed);
+  o.f64(s.removed_volume);
+  o.f64(s.removed_mass);
+  const OedometerRecord& e = s.oedo;
+  o.u64(e.started);
+  for (double v : {e.t0, e.u0, e.h0, e.h_ref, e.h_occupied, e.grain_volume, e.grain_mass, e.e0_occupied, e.e0_cylinder, e.max_inertial, e.max_balance})
+    o.f64(v);
+  o.i64(e.grains);
+  o.i64(e.rows_inertial);
+  o.i64(e.rows_balance);
+  o.u64(e.warned_inertial);
+  o.u64(e.warned_balance);
+  o.u64(e.target_reached);
+  auto curve = [&](const CurveRecord& c) {
+    for (double v : {c.time, c.displacement, c.strain, c.p_top, c.void_ratio, c.void_ratio_eq2}) o.f64(v);
+    o.u64(c.stage);
+  };
+  curve(e.target);
+  o.u64(e.curve.size());
+  for (const auto& c : e.curve) curve(c);
+  o.u64(s.track_ids.size());
+  for (const auto& t : s.track_ids) {
+    o.u64(t.size());
+    for (auto id : t) o.i64(id);
+  }
+  o.u64(s.track_picked.size());
+  for (auto b : s.track_picked) o.u64(b);
+  o.u64(s.servo_from.size());
+  for (double v : s.servo_from) o.f64(v);
+  o.u64(s.servo_t0.size());
+  for (double v : s.servo_t0) o.f64(v);
   return o.b;
 }
 
@@ -132,6 +174,49 @@ RunnerState decode_runner_state(const std::vector<std::uint8_t>& bytes) {
     r.end_reason = in.str();
   }
   s.out_dir = in.str();
+  s.pours.resize(in.count(56));
+  for (auto& p : s.pours) {
+    p.source = static_cast<std::uint32_t>(in.u64());
+    p.remaining.resize(in.count(8));
+    for (auto& d : p.remaining) d = in.f64();
+    p.counter = in.u64();
+    p.inserted = in.i64();
+    p.drawn = in.i64();
+    p.t0 = in.f64();
+    p.next_batch = in.i64();
+  }
+  s.removed = in.i64();
+  s.removed_volume = in.f64();
+  s.removed_mass = in.f64();
+  OedometerRecord& e = s.oedo;
+  e.started = in.u64() != 0;
+  for (double* v : {&e.t0, &e.u0, &e.h0, &e.h_ref, &e.h_occupied, &e.grain_volume, &e.grain_mass, &e.e0_occupied, &e.e0_cylinder, &e.max_inertial,
+                    &e.max_balance})
+    *v = in.f64();
+  e.grains = in.i64();
+  e.rows_inertial = in.i64();
+  e.rows_balance = in.i64();
+  e.warned_inertial = in.u64() != 0;
+  e.warned_balance = in.u64() != 0;
+  e.target_reached = in.u64() != 0;
+  auto curve = [&](CurveRecord& c) {
+    for (double* v : {&c.time, &c.displacement, &c.strain, &c.p_top, &c.void_ratio, &c.void_ratio_eq2}) *v = in.f64();
+    c.stage = static_cast<std::uint32_t>(in.u64());
+  };
+  curve(e.target);
+  e.curve.resize(in.count(56));
+  for (auto& c : e.curve) curve(c);
+  s.track_ids.resize(in.count(8));
+  for (auto& t : s.track_ids) {
+    t.resize(in.count(8));
+    for (auto& id : t) id = in.i64();
+  }
+  s.track_picked.resize(in.count(8));
+  for (auto& b : s.track_picked) b = static_cast<std::uint8_t>(in.u64());
+  s.servo_from.resize(in.count(8));
+  for (auto& v : s.servo_from) v = in.f64();
+  s.servo_t0.resize(in.count(8));
+  for (auto& v : s.servo_t0) v = in.f64();
   if (in.p != bytes.size()) throw FileFormatError("the checkpoint's runner state has trailing bytes");
   return s;
 }

@@ -16,6 +16,38 @@ struct StageRecord {
   std::string end_reason;  // "condition", "max_time"; empty while running
 };
 
+// A pour (generate::Pour) in progress or done: its whole state.
+struct PourRecord {
+  std::uint32_t source = 0;        // index of its [[particles]] block
+  std::vector<double> remaining;   // diameters still to insert [m]
+  std::uint64_t counter = 0;       // RNG counter of the placement
+  std::int64_t inserted = 0;
+  std::int64_t drawn = 0;          // grains drawn up front
+  double t0 = 0;                   // [s], first batch
+  std::int64_t next_batch = 1;     // index of the next batch (at t0 + k batch_every)
+};
+
+// One point of the compression curve, at the series cadence from the [oedometer] start.
+struct CurveRecord {
+  double time = 0, displacement = 0, strain = 0, p_top = 0, void_ratio = 0, void_ratio_eq2 = 0;  // [s], [m], [-], [Pa], [-], [-]
+  std::uint32_t stage = 0;
+};
+
+struct OedometerRecord {
+  bool started = false;
+  double t0 = 0, u0 = 0;           // [s]; top plate displacement along its normal at the start [m]
+  double h0 = 0, h_ref = 0, h_occupied = 0;  // plate gap, nominal H, highest grain top above the bottom [m]
+  double grain_volume = 0, grain_mass = 0;   // at the start [m^3], [kg]
+  std::int64_t grains = 0;
+  double e0_occupied = 0, e0_cylinder = 0;   // [-]
+  std::vector<CurveRecord> curve;
+  double max_inertial = 0, max_balance = 0;  // over the rows with p_top >= min_pressure [-]
+  std::int64_t rows_inertial = 0, rows_balance = 0;  // rows above the limits
+  bool warned_inertial = false, warned_balance = false;
+  bool target_reached = false;
+  CurveRecord target;              // the first row at or above target_pressure
+};
+
 struct RunnerState {
   std::uint32_t stage = 0;         // index of the current stage
   bool stage_started = false;      // its start actions (insertion, wall motions, gravity) are done
@@ -32,6 +64,13 @@ struct RunnerState {
   std::int64_t segments = 1;       // 1 + restarts
   std::vector<StageRecord> stages; // started stages
   std::string out_dir;             // where the run wrote its outputs
+  std::vector<PourRecord> pours;   // pours begun so far
+  std::int64_t removed = 0;        // grains removed by leveling (remove_above)
+  double removed_volume = 0, removed_mass = 0;  // [m^3], [kg]
+  OedometerRecord oedo;
+  std::vector<std::vector<std::int64_t>> track_ids;  // per [[track]]: the picked ids, empty until picked
+  std::vector<std::uint8_t> track_picked;
+  std::vector<double> servo_from, servo_t0;  // per sim wall: load at the servo's start [Pa], its start time [s]
 };
 
 std::vector<std::uint8_t> encode(const RunnerState& s);
