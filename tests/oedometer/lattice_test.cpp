@@ -11,7 +11,9 @@
 // is e0 = (2R)^3 / ((4/3) pi R^3) - 1 = 6/pi - 1 = 0.910.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "granum/measure/oedometer.hpp"
 #include "granum/protocol/pressure_servo.hpp"
@@ -89,6 +91,7 @@ TEST(OedometerLattice, StressDisplacementFollowsHertzStack) {
   top.motion.velocity = {0, 0, -v};
   const real_t u_end = 3.5e-6;  // about 400 kPa
   int checked = 0;
+  real_t worst = 0;
   while (top.displacement.z > -u_end) {
     s.step();
     const real_t u = -top.displacement.z;
@@ -98,10 +101,12 @@ TEST(OedometerLattice, StressDisplacementFollowsHertzStack) {
       EXPECT_NEAR(o.p_top / ref, 1.0, 0.01) << "u = " << u;
       EXPECT_NEAR(o.p_bottom / ref, 1.0, 0.01) << "u = " << u;
       EXPECT_NEAR(o.k0, 0.0, 1e-9);
+      worst = std::max({worst, std::fabs(o.p_top / ref - 1), std::fabs(o.p_bottom / ref - 1)});
       ++checked;
     }
   }
   EXPECT_GT(checked, 5);
+  std::printf("lattice stack: largest deviation from the Hertz stack %.3g over %d samples\n", worst, checked);
   // void ratio from the height agrees with Eq. (2) at constant grain volume
   const auto o = measure::measure_oedometer(s, st.cell);
   const real_t e0 = 6 / pi - 1, h0 = nz * 2 * R;
