@@ -49,17 +49,27 @@ struct NormalResult {
   real_t a;     // Hertz contact radius sqrt(R* delta) [m], shared with Mindlin
 };
 
-// Geometry for particle-particle contact; d = x_i - x_j (minimum image), dist = |d| > 0.
-GRANUM_INLINE ContactGeometry pair_geometry(const Vec3& d, real_t dist, real_t r_i, real_t r_j, real_t m_i,
-                                     real_t m_j, real_t inv_inertia_i, real_t inv_inertia_j,
-                                     const Vec3& v_i, const Vec3& v_j, const Vec3& w_i, const Vec3& w_j) {
+// R* and m* of a pair with one division: 1/((R_i + R_j)(m_i + m_j)) serves both. They do not
+// change between neighbour rebuilds, so the contact rows keep them (sim/contact_table.hpp).
+struct EffectiveRadiusMass {
+  real_t r_eff, m_eff;
+};
+GRANUM_INLINE EffectiveRadiusMass effective_radius_mass(real_t r_i, real_t r_j, real_t m_i, real_t m_j) {
+  const real_t rs = r_i + r_j, ms = m_i + m_j, inv = 1.0 / (rs * ms);
+  return {r_i * r_j * ms * inv, m_i * m_j * rs * inv};
+}
+
+// Geometry for particle-particle contact; d = x_i - x_j (minimum image), dist = |d| > 0, and rm
+// from effective_radius_mass() of the same pair.
+GRANUM_INLINE ContactGeometry pair_geometry(const Vec3& d, real_t dist, real_t r_i, real_t r_j,
+                                            EffectiveRadiusMass rm, real_t m_i, real_t m_j, real_t inv_inertia_i,
+                                            real_t inv_inertia_j, const Vec3& v_i, const Vec3& v_j, const Vec3& w_i,
+                                            const Vec3& w_j) {
   ContactGeometry g;
   g.n = d * (1.0 / dist);
   g.delta = r_i + r_j - dist;
-  // R* and m* with one division: 1/((R_i + R_j)(m_i + m_j)) serves both
-  const real_t rs = r_i + r_j, ms = m_i + m_j, inv = 1.0 / (rs * ms);
-  g.r_eff = r_i * r_j * ms * inv;
-  g.m_eff = m_i * m_j * rs * inv;
+  g.r_eff = rm.r_eff;
+  g.m_eff = rm.m_eff;
   g.lever_i = r_i - 0.5 * g.delta;
   g.lever_j = r_j - 0.5 * g.delta;
   g.r_min = r_i < r_j ? r_i : r_j;
@@ -70,6 +80,14 @@ GRANUM_INLINE ContactGeometry pair_geometry(const Vec3& d, real_t dist, real_t r
   g.v_rel = (v_i - v_j) - cross(g.lever_i * w_i + g.lever_j * w_j, g.n);
   g.w_rel = w_i - w_j;
   return g;
+}
+
+// The same, forming R* and m* here (tests, benchmarks, one-off evaluations).
+GRANUM_INLINE ContactGeometry pair_geometry(const Vec3& d, real_t dist, real_t r_i, real_t r_j, real_t m_i,
+                                            real_t m_j, real_t inv_inertia_i, real_t inv_inertia_j, const Vec3& v_i,
+                                            const Vec3& v_j, const Vec3& w_i, const Vec3& w_j) {
+  return pair_geometry(d, dist, r_i, r_j, effective_radius_mass(r_i, r_j, m_i, m_j), m_i, m_j, inv_inertia_i,
+                       inv_inertia_j, v_i, v_j, w_i, w_j);
 }
 
 // Geometry for a particle touching a wall; n points from the wall into the particle, delta > 0,

@@ -18,6 +18,15 @@ struct WallKey {
   int w;
   contact::ContactHistory h;
 };
+
+// max(max_ratio, delta / r_min), dividing only where the quotient can be larger: when
+// delta <= max_ratio r_min (1 - 1e-12), with the products' rounding far inside that margin, the
+// exact quotient is below max_ratio and so is the rounded one. The maximum is bitwise that of
+// dividing every row, and a division per contact is saved (most rows do not raise the maximum).
+GRANUM_INLINE real_t raise_overlap_ratio(real_t max_ratio, real_t delta, real_t r_min) {
+  if (delta <= max_ratio * r_min * (1.0 - 1e-12)) return max_ratio;
+  return std::max(max_ratio, delta / r_min);
+}
 }  // namespace
 
 void Simulation::rebuild() {
@@ -54,6 +63,8 @@ void Simulation::rebuild() {
     pc_.j[r] = j;
     pc_.id_i[r] = p_.id[static_cast<std::size_t>(i)];
     pc_.id_j[r] = p_.id[static_cast<std::size_t>(j)];
+    pc_.rm[r] = contact::effective_radius_mass(p_.radius[static_cast<std::size_t>(i)], p_.radius[static_cast<std::size_t>(j)],
+                                               p_.mass[static_cast<std::size_t>(i)], p_.mass[static_cast<std::size_t>(j)]);
     auto it = std::lower_bound(old.begin(), old.end(), std::pair{pc_.id_i[r], pc_.id_j[r]},
                                [](const PairKey& k, const std::pair<ident_t, ident_t>& v) {
                                  return k.a != v.first ? k.a < v.first : k.b < v.second;
@@ -148,57 +159,37 @@ void Simulation::pair_forces() {
   const real_t dt = cfg_.dt;
   const Domain dom = cfg_.domain;
   real_t max_ratio = 0;
-  // Rows in blocks of kBlock, two passes per block: geometry of every row (its square root and
-  // division), then the law on the touching ones. The geometry of the next rows no longer waits
-  // behind the long sqrt/div chain of the law, so the core overlaps several rows (measured: the
-  // single pass was latency-bound). Each row is still computed alone, in the same operations, so
-  // the result is bitwise that of one pass and independent of the thread count.
-  constexpr std::size_t kBlock = 16;
-  const std::size_t nblocks = (m + kBlock - 1) / kBlock;
   contact::dispatch(cfg_.law, [&]<class Law>() {
 #pragma omp parallel for schedule(static) reduction(max : max_ratio) if(static_cast<long>(m) >= cfg_.parallel_min)
-    for (std::size_t b = 0; b < nblocks; ++b) {
-      const std::size_t r0 = b * kBlock, nr = std::min(kBlock, m - r0);
-      contact::ContactGeometry gs[kBlock];
-      std::uint32_t on[kBlock];  // rows of the block that touch
-      std::size_t non = 0;
-      for (std::size_t k = 0; k < nr; ++k) {
-        const std::size_t r = r0 + k;
-        const auto i = static_cast<std::size_t>(pc_.i[r]), j = static_cast<std::size_t>(pc_.j[r]);
-        const Vec3 d = dom.separation(p_.x[j], p_.x[i]);  // x_i - x_j
-        const real_t dist2 = norm2(d);
-        const real_t rs = p_.radius[i] + p_.radius[j];
-        if (dist2 >= rs * rs || dist2 == 0) {
-          if (pc_.touching[r]) {
-            pc_.touching[r] = 0;
-            pc_.hist[r] = {};
-            pc_.f[r] = {};
-            pc_.t_i[r] = {};
-            pc_.t_j[r] = {};
-            pc_.overlap[r] = 0;
-            pc_.f_n[r] = 0;
-          }
-          continue;
+    for (std::size_t r = 0; r < m; ++r) {
+      const auto i = static_cast<std::size_t>(pc_.i[r]), j = static_cast<std::size_t>(pc_.j[r]);
+      const Vec3 d = dom.separation(p_.x[j], p_.x[i]);  // x_i - x_j
+      const real_t dist2 = norm2(d);
+      const real_t rs = p_.radius[i] + p_.radius[j];
+      if (dist2 >= rs * rs || dist2 == 0) {
+        if (pc_.touching[r]) {
+          pc_.touching[r] = 0;
+          pc_.hist[r] = {};
+          pc_.f[r] = {};
+          pc_.t_i[r] = {};
+          pc_.t_j[r] = {};
+          pc_.overlap[r] = 0;
+          pc_.f_n[r] = 0;
         }
-        gs[non] = contact::pair_geometry(d, std::sqrt(dist2), p_.radius[i], p_.radius[j], p_.mass[i], p_.mass[j],
-                                         p_.inv_inertia[i], p_.inv_inertia[j], p_.v[i], p_.v[j], p_.omega[i],
-                                         p_.omega[j]);
-        on[non++] = static_cast<std::uint32_t>(k);
+        continue;
       }
-      for (std::size_t c = 0; c < non; ++c) {
-        const std::size_t r = r0 + on[c];
-        const contact::ContactGeometry& g = gs[c];
-        const auto i = static_cast<std::size_t>(pc_.i[r]), j = static_cast<std::size_t>(pc_.j[r]);
-        const auto& pp = pairs_[static_cast<std::size_t>(p_.material[i] * nm + p_.material[j])];
-        const contact::ContactForce cf = Law::evaluate(g, pp, pc_.hist[r], dt);
-        pc_.touching[r] = 1;
-        pc_.f[r] = cf.f;
-        pc_.t_i[r] = cf.t_i;
-        pc_.t_j[r] = cf.t_j;
-        pc_.overlap[r] = g.delta;
-        pc_.f_n[r] = cf.f_n_el;
-        max_ratio = std::max(max_ratio, g.delta / g.r_min);
-      }
+      const contact::ContactGeometry g = contact::pair_geometry(
+          d, std::sqrt(dist2), p_.radius[i], p_.radius[j], pc_.rm[r], p_.mass[i], p_.mass[j], p_.inv_inertia[i],
+          p_.inv_inertia[j], p_.v[i], p_.v[j], p_.omega[i], p_.omega[j]);
+      const auto& pp = pairs_[static_cast<std::size_t>(p_.material[i] * nm + p_.material[j])];
+      const contact::ContactForce cf = Law::evaluate(g, pp, pc_.hist[r], dt);
+      pc_.touching[r] = 1;
+      pc_.f[r] = cf.f;
+      pc_.t_i[r] = cf.t_i;
+      pc_.t_j[r] = cf.t_j;
+      pc_.overlap[r] = g.delta;
+      pc_.f_n[r] = cf.f_n_el;
+      max_ratio = raise_overlap_ratio(max_ratio, g.delta, g.r_min);
     }
     return 0;
   });
@@ -238,7 +229,7 @@ void Simulation::wall_forces() {
       wc_.x_c[r] = p_.x[k] - g.lever_i * n;
       wc_.overlap[r] = g.delta;
       wc_.f_n[r] = cf.f_n_el;
-      max_ratio = std::max(max_ratio, g.delta / g.r_min);
+      max_ratio = raise_overlap_ratio(max_ratio, g.delta, g.r_min);
     }
     return 0;
   });
@@ -261,11 +252,16 @@ void Simulation::wall_forces() {
   }
 }
 
-void Simulation::gather() {
+// kick: also the closing half kick of the step (second_half), in the same pass over the grains,
+// so that F and T are used while in registers instead of being read back in a second loop.
+void Simulation::gather(bool kick) {
   const std::size_t n = p_.n_owned();
   const Vec3 g = cfg_.gravity;
   const real_t alpha = cfg_.local_damping;
-#pragma omp parallel for schedule(static) if(static_cast<long>(n) >= cfg_.parallel_min)
+  const real_t h = 0.5 * cfg_.dt;
+  real_t vmax2 = 0;
+  int bad = 0;
+#pragma omp parallel for schedule(static) reduction(max : vmax2) reduction(| : bad) if(static_cast<long>(n) >= cfg_.parallel_min)
   for (std::size_t k = 0; k < n; ++k) {
     Vec3 f = p_.mass[k] * g, t{};
     int c = 0;
@@ -296,7 +292,14 @@ void Simulation::gather() {
     p_.force[k] = f;
     p_.torque[k] = t;
     p_.contacts[k] = c;
+    if (kick) {  // second_half(), per grain
+      p_.v[k] += (h * p_.inv_mass[k]) * f;
+      p_.omega[k] += (h * p_.inv_inertia[k]) * t;
+      vmax2 = std::max(vmax2, norm2(p_.v[k]));
+      bad |= !(isfinite(p_.x[k]) && isfinite(p_.v[k]) && isfinite(p_.omega[k]));
+    }
   }
+  if (kick) check_step(vmax2, bad);
 }
 
 }  // namespace granum::sim

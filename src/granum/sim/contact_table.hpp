@@ -22,6 +22,9 @@ struct PairContacts {
   std::vector<index_t> i, j;   // slots; id_i < id_j
   std::vector<ident_t> id_i, id_j;
   std::vector<contact::ContactHistory> hist;
+  // R* and m* of the pair, formed at the rebuild (contact::effective_radius_mass): they change
+  // only when a radius or mass does, which needs a rebuild anyway. Saves a division per row.
+  std::vector<contact::EffectiveRadiusMass> rm;
   std::vector<Vec3> f, t_i, t_j;       // force on i [N], torques [N m]
   std::vector<real_t> overlap;         // [m], 0 when apart
   std::vector<real_t> f_n;             // elastic normal force [N]
@@ -32,7 +35,7 @@ struct PairContacts {
 
   std::size_t size() const { return i.size(); }
   void resize(std::size_t n) {
-    i.resize(n); j.resize(n); id_i.resize(n); id_j.resize(n); hist.assign(n, {});
+    i.resize(n); j.resize(n); id_i.resize(n); id_j.resize(n); hist.assign(n, {}); rm.resize(n);
     f.assign(n, {}); t_i.assign(n, {}); t_j.assign(n, {}); overlap.assign(n, 0); f_n.assign(n, 0);
     touching.assign(n, 0);
   }

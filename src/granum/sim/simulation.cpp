@@ -76,8 +76,8 @@ void Simulation::step() {
   if (neighbor_update_due(moved)) rebuild();  // neighbour list and rows, history kept by id key
   pair_forces();    // particle-particle rows
   wall_forces();    // particle-wall rows and wall totals
-  gather();         // per-grain sums in fixed order, gravity, local damping
-  second_half();    // half kick, blow-up checks
+  gather(true);     // per-grain sums in fixed order, gravity, local damping; then, in the same
+                    // pass, second_half: half kick, blow-up checks
   time_ += cfg_.dt;
   ++step_;
 }
@@ -88,7 +88,7 @@ void Simulation::compute_forces() {
   rebuild();
   pair_forces();
   wall_forces();
-  gather();
+  gather(false);
   forces_valid_ = true;
 }
 
@@ -130,18 +130,8 @@ bool Simulation::neighbor_update_due(real_t moved) const {
   return 2 * moved > skin_ || moved + maxw > skin_;
 }
 
-void Simulation::second_half() {
-  const real_t h = 0.5 * cfg_.dt;
-  const std::size_t n = p_.n_owned();
-  real_t vmax2 = 0;
-  int bad = 0;
-#pragma omp parallel for schedule(static) reduction(max : vmax2) reduction(| : bad) if(static_cast<long>(n) >= cfg_.parallel_min)
-  for (std::size_t k = 0; k < n; ++k) {
-    p_.v[k] += (h * p_.inv_mass[k]) * p_.force[k];
-    p_.omega[k] += (h * p_.inv_inertia[k]) * p_.torque[k];
-    vmax2 = std::max(vmax2, norm2(p_.v[k]));
-    bad |= !(isfinite(p_.x[k]) && isfinite(p_.v[k]) && isfinite(p_.omega[k]));
-  }
+// The half kick itself is done per grain inside gather(true), in its pass over the grains.
+void Simulation::check_step(real_t vmax2, int bad) const {
   if (bad) blow_up("a position or velocity is not finite (NaN or inf)");
   if (diag_.max_overlap_ratio > cfg_.max_overlap) blow_up("overlap above max_overlap");
   if (std::sqrt(vmax2) * cfg_.dt > cfg_.max_step_travel * r_min_) blow_up("a grain moves too far in one step");

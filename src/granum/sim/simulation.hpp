@@ -106,8 +106,8 @@ class Simulation {
   bool neighbor_update_due(real_t moved) const;
   void pair_forces();
   void wall_forces();
-  void gather();
-  void second_half();
+  void gather(bool kick);  // kick: and second_half (half kick, blow-up checks), in one pass
+  void check_step(real_t vmax2, int bad) const;  // second_half's blow-up checks
   [[noreturn]] void blow_up(const std::string& what) const;
 
   state::MaterialTable materials_;

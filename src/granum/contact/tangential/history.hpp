@@ -25,6 +25,12 @@ GRANUM_INLINE void rotate_into_plane(Vec3& xi, const Vec3& n) {
   // eps is tiny and the series 1 + eps/2 + 3 eps^2/8 (error below 1e-18 for eps < 1e-6) spares a
   // square root and a division per contact.
   const real_t eps2 = xn * xn;
+  // eps < 2^-53: the factor below rounds to exactly 1, so t is the result bitwise, without the
+  // division (the usual case in dense packings, where a normal turns very little per step).
+  if (eps2 < 0x1p-53 * len2) {
+    xi = t;
+    return;
+  }
   if (eps2 < 1e-6 * len2) {
     const real_t eps = eps2 / len2;
     xi = t * (1.0 + eps * (0.5 + 0.375 * eps));
