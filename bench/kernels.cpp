@@ -11,7 +11,13 @@ using namespace granum;
 static void BM_HertzMindlinCdt(benchmark::State& st) {
   state::MaterialTable mt;
   state::Material m;
-  m.name = "sand"; m.density = 2650; m.E = 73e9; m.nu = 0.17; m.e_n = 0.5; m.mu = 0.2; m.mu_roll = 0.01;
+  m.name = "sand";
+  m.density = 2650;
+  m.E = 73e9;
+  m.nu = 0.17;
+  m.e_n = 0.5;
+  m.mu = 0.2;
+  m.mu_roll = 0.01;
   mt.add(m);
   state::PairParams pp = mt.mix(0, 0);
   auto cfg = contact::ContactLawConfig::preset("hertz_mindlin");
@@ -22,8 +28,8 @@ static void BM_HertzMindlinCdt(benchmark::State& st) {
   using Law = contact::Law<contact::Hertz, contact::MindlinTangential, contact::CdtRolling>;
   for (auto _ : st) {
     benchmark::DoNotOptimize(dist);
-    const auto g = contact::pair_geometry({dist, 0, 0}, dist, r, r, mass, mass, inv_i, inv_i, {0, 1e-3, 0}, {},
-                                          {0, 0, 1}, {});
+    const auto g =
+        contact::pair_geometry({dist, 0, 0}, dist, r, r, mass, mass, inv_i, inv_i, {0, 1e-3, 0}, {}, {0, 0, 1}, {});
     auto f = Law::evaluate(g, pp, h, 1e-7);
     benchmark::DoNotOptimize(f);
   }

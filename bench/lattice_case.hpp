@@ -41,7 +41,8 @@ inline sim::Simulation lattice_case(int nx, int ny, int nz) {
   s.add_wall(floor);
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) s.add_particle({-1, d / 2, 0, {(i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a}, {}, {}});
+      for (int i = 0; i < nx; ++i)
+        s.add_particle({-1, d / 2, 0, {(i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a}, {}, {}});
   return s;
 }
 

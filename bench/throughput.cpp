@@ -24,7 +24,11 @@ int main(int argc, char** argv) {
   const int threads = argc > 2 ? std::stoi(argv[2]) : 1;
   omp_set_num_threads(threads);
   int nx = 25, ny = 25, nz = 16;
-  if (size == "100k") { nx = 50; ny = 50; nz = 40; }
+  if (size == "100k") {
+    nx = 50;
+    ny = 50;
+    nz = 40;
+  }
   const long base_kb = rss_kb("VmRSS:");
   granum::sim::Simulation s = granum::bench::lattice_case(nx, ny, nz);
   const auto n = static_cast<double>(s.particles().size());
@@ -33,9 +37,10 @@ int main(int argc, char** argv) {
   s.run(4000);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const long peak_kb = rss_kb("VmHWM:");
-  std::printf("case %s  N %.0f  threads %d  timed steps 4000  loop %.3f s  particle-steps/s %.3e  "
-              "contacts/particle %.2f  rebuilds %lld  peak RSS %.1f MB  (%.0f B/particle above start)\n",
-              size.c_str(), n, threads, secs, n * 4000 / secs, 2.0 * static_cast<double>(s.contact_count()) / n,
-              static_cast<long long>(s.diagnostics().rebuilds), peak_kb / 1024.0, (peak_kb - base_kb) * 1024.0 / n);
+  std::printf(
+      "case %s  N %.0f  threads %d  timed steps 4000  loop %.3f s  particle-steps/s %.3e  "
+      "contacts/particle %.2f  rebuilds %lld  peak RSS %.1f MB  (%.0f B/particle above start)\n",
+      size.c_str(), n, threads, secs, n * 4000 / secs, 2.0 * static_cast<double>(s.contact_count()) / n,
+      static_cast<long long>(s.diagnostics().rebuilds), peak_kb / 1024.0, (peak_kb - base_kb) * 1024.0 / n);
   return 0;
 }

@@ -26,10 +26,16 @@ inline ImpactResult run_impact(sim::Simulation& sim, std::int64_t max_steps) {
     real_t delta = 0, fn = 0;
     const auto& pc = sim.pair_contacts();
     for (std::size_t q = 0; q < pc.size(); ++q)
-      if (pc.touching[q]) { delta = pc.overlap[q]; fn = norm(pc.f[q]); }
+      if (pc.touching[q]) {
+        delta = pc.overlap[q];
+        fn = norm(pc.f[q]);
+      }
     const auto& wc = sim.wall_contacts();
     for (std::size_t q = 0; q < wc.size(); ++q)
-      if (wc.touching[q]) { delta = wc.overlap[q]; fn = std::fabs(dot(wc.f[q], sim.walls()[0].normal)); }
+      if (wc.touching[q]) {
+        delta = wc.overlap[q];
+        fn = std::fabs(dot(wc.f[q], sim.walls()[0].normal));
+      }
     const real_t t = sim.time();
     if (delta > 0 && !started) {
       started = true;

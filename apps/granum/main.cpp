@@ -20,19 +20,22 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "run a case file: its stages in order, outputs in --out DIR");
   run->add_option("CASE", a.case_path, "case file (TOML)")->required();
   run->add_option("--out,-o", a.out, "output folder (default: [output] dir, else runs/<case name>)");
-  run->add_option("--threads,-j", a.threads, "OpenMP threads (default: [simulation] threads, else all)")->check(CLI::Range(1, 4096));
+  run->add_option("--threads,-j", a.threads, "OpenMP threads (default: [simulation] threads, else all)")
+      ->check(CLI::Range(1, 4096));
   auto* seed_opt = run->add_option("--seed", seed, "random seed (replaces [simulation] seed)");
   run->add_option("--set", a.sets, "KEY=VALUE: change a case value, e.g. --set simulation.dt=1e-7 (repeatable)");
   run->add_flag("--quiet,-q", a.quiet, "no progress line");
 
-  auto* check = app.add_subcommand("check", "validate a case file and print N, mass, Rayleigh step, dt and run-time estimates");
+  auto* check =
+      app.add_subcommand("check", "validate a case file and print N, mass, Rayleigh step, dt and run-time estimates");
   check->add_option("CASE", a.case_path, "case file (TOML)")->required();
   check->add_option("--set", a.sets, "KEY=VALUE, as for run");
   check->add_option("--threads,-j", a.threads, "OpenMP threads for the speed estimate")->check(CLI::Range(1, 4096));
   auto* check_seed = check->add_option("--seed", seed, "random seed");
 
   auto* restart = app.add_subcommand("restart", "continue a run from a checkpoint (bitwise as if never stopped)");
-  restart->add_option("CHECKPOINT", a.case_path, "checkpoint file, or a run folder (its newest checkpoint)")->required();
+  restart->add_option("CHECKPOINT", a.case_path, "checkpoint file, or a run folder (its newest checkpoint)")
+      ->required();
   restart->add_option("--out,-o", a.out, "output folder (default: the run's own)");
   restart->add_option("--threads,-j", a.threads, "OpenMP threads")->check(CLI::Range(1, 4096));
   restart->add_flag("--quiet,-q", a.quiet, "no progress line");

@@ -2,12 +2,12 @@
 // refused with granum::FileFormatError and never crash.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+#include <unistd.h>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <omp.h>
-#include <unistd.h>
 
 #include "granum/core/error.hpp"
 #include "granum/io/checkpoint.hpp"
@@ -37,7 +37,9 @@ void spit(const fs::path& p, const std::string& s) {
 }
 
 template <class T>
-bool same_bits(const T& a, const T& b) { return std::memcmp(&a, &b, sizeof(T)) == 0; }
+bool same_bits(const T& a, const T& b) {
+  return std::memcmp(&a, &b, sizeof(T)) == 0;
+}
 
 // Compares two runs grain by grain (by id), bit for bit; reports the first difference.
 void expect_bitwise(const sim::Simulation& a, const sim::Simulation& b) {
@@ -196,7 +198,8 @@ TEST_F(CheckpointRun, FlippedBytesAreRefused) {
   CounterRng rng{7, 0, 0};
   for (int t = 0; t < 300; ++t) {
     std::string s = good;
-    const auto at = t < 40 ? static_cast<std::size_t>(t) : static_cast<std::size_t>(rng.uniform() * static_cast<double>(s.size()));
+    const auto at =
+        t < 40 ? static_cast<std::size_t>(t) : static_cast<std::size_t>(rng.uniform() * static_cast<double>(s.size()));
     s[at] = static_cast<char>(s[at] ^ (1 << (t % 8)));
     spit(bad, s);
     sim::Simulation b = test::pour_case_empty(true);

@@ -9,8 +9,8 @@
 
 namespace granum::test {
 
-inline constexpr real_t kBox = 0.012;   // lateral box edge [m]
-inline constexpr real_t kR = 0.0008;    // mean radius [m]
+inline constexpr real_t kBox = 0.012;  // lateral box edge [m]
+inline constexpr real_t kR = 0.0008;   // mean radius [m]
 
 inline sim::Simulation pour_case_empty(bool extra_walls = false) {
   state::MaterialTable mt;
@@ -22,7 +22,10 @@ inline sim::Simulation pour_case_empty(bool extra_walls = false) {
   cfg.domain.lo = {0, 0, 0};
   cfg.domain.hi = {kBox, kBox, 0.05};
   sim::Simulation s(mt, cfg);
-  auto named = [](walls::Wall w, const char* name) { w.name = name; return w; };
+  auto named = [](walls::Wall w, const char* name) {
+    w.name = name;
+    return w;
+  };
   s.add_wall(named(plane({0, 0, 0}, {0, 0, 1}), "bottom"));
   s.add_wall(named(plane({0, 0, 0}, {1, 0, 0}), "xlo"));
   s.add_wall(named(plane({kBox, 0, 0}, {-1, 0, 0}), "xhi"));
@@ -63,8 +66,7 @@ inline void add_pour_grains(sim::Simulation& s, int n = 200) {
     const int ix = k % per, iy = (k / per) % per, iz = k / (per * per);
     state::ParticleInit p;
     p.radius = kR * rng.uniform(0.8, 1.2);
-    p.x = {h * (ix + 0.5) + rng.uniform(-0.1, 0.1) * kR, h * (iy + 0.5) + rng.uniform(-0.1, 0.1) * kR,
-           h * (iz + 0.5)};
+    p.x = {h * (ix + 0.5) + rng.uniform(-0.1, 0.1) * kR, h * (iy + 0.5) + rng.uniform(-0.1, 0.1) * kR, h * (iz + 0.5)};
     p.v = {rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05)};
     s.add_particle(p);
   }

@@ -210,11 +210,11 @@ TEST_F(ParticleIo, CheckReportsOverlapsAndGrainsOutsideTheBox) {
     ps.push_back(p);
   };
   add(0, {0.5, 0.5, 0.5}, 0.1);
-  add(1, {0.69, 0.5, 0.5}, 0.1);     // overlap 0.01 m = 10 % of the radius
+  add(1, {0.69, 0.5, 0.5}, 0.1);  // overlap 0.01 m = 10 % of the radius
   add(2, {0.2, 0.2, 0.2}, 0.1);
-  add(3, {0.2, 0.2, 0.3999}, 0.1);   // overlap 1e-4 m: below tol = 1e-2
-  add(4, {0.95, 0.2, 0.8}, 0.1);     // sticks out of x = 1
-  add(5, {0.5, 0.5, 1.5}, 0.1);      // centre outside
+  add(3, {0.2, 0.2, 0.3999}, 0.1);  // overlap 1e-4 m: below tol = 1e-2
+  add(4, {0.95, 0.2, 0.8}, 0.1);    // sticks out of x = 1
+  add(5, {0.5, 0.5, 1.5}, 0.1);     // centre outside
   const std::string rep = io::check_imported(ps, box, 1e-2);
   EXPECT_NE(rep.find("1 overlapping pair"), std::string::npos) << rep;
   EXPECT_NE(rep.find("grain 0 (line 2) and grain 1 (line 3): overlap 0.01 m = 10% of the smaller radius"),

@@ -42,7 +42,8 @@ TEST_F(Vtk, FramesAreNumberedAndIndexed) {
     s.run(10);
   }
   EXPECT_EQ(v.frames(), 3);
-  for (const char* f : {"particles_000000.vtu", "particles_000002.vtu", "walls_000002.vtp", "particles.pvd", "walls.pvd"})
+  for (const char* f :
+       {"particles_000000.vtu", "particles_000002.vtu", "walls_000002.vtp", "particles.pvd", "walls.pvd"})
     EXPECT_TRUE(fs::exists(dir_ / f)) << f;
   EXPECT_FALSE(fs::exists(dir_ / "contacts_000000.vtp"));  // contacts are off by default
   EXPECT_FALSE(fs::exists(dir_ / "contacts.pvd"));
@@ -54,7 +55,8 @@ TEST_F(Vtk, FramesAreNumberedAndIndexed) {
   EXPECT_NE(vtu.find("NumberOfPoints=\"50\""), std::string::npos);
   EXPECT_EQ(count(vtu, "format=\"appended\""), 0u);
   // no temporary files are left behind
-  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
 }
 
 TEST_F(Vtk, RestartContinuesTheSeries) {

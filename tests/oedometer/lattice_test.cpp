@@ -68,7 +68,8 @@ Stack make_stack(real_t e_n) {
   s.add_wall(test::plane({0, Ly, 0}, {0, -1, 0}));
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) s.add_particle({-1, R, 0, {(2 * i + 1) * R, (2 * j + 1) * R, (2 * k + 1) * R}, {}, {}});
+      for (int i = 0; i < nx; ++i)
+        s.add_particle({-1, R, 0, {(2 * i + 1) * R, (2 * j + 1) * R, (2 * k + 1) * R}, {}, {}});
   st.cell.top = top;
   st.cell.bottom = bottom;
   st.cell.area = Lx * Ly;

@@ -52,8 +52,8 @@ TEST(CaseParser, ReadsTinyCase) {
 
 TEST(CaseParser, OverridesAreAppliedAndValidated) {
   const CaseConfig c = parse_case(tiny(), "tiny.toml",
-                                  {"simulation.dt=1e-7", "material.glass.friction=0.25", "material[2].restitution=0.9", "contact.rolling=epsd",
-                                   "stage[1].time=0.5"});
+                                  {"simulation.dt=1e-7", "material.glass.friction=0.25", "material[2].restitution=0.9",
+                                   "contact.rolling=epsd", "stage[1].time=0.5"});
   EXPECT_DOUBLE_EQ(*c.simulation.dt, 1e-7);
   EXPECT_DOUBLE_EQ(c.materials[0].m.mu, 0.25);
   EXPECT_DOUBLE_EQ(c.materials[1].m.e_n, 0.9);

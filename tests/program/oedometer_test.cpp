@@ -70,7 +70,8 @@ std::map<std::string, std::vector<double>> read_csv(const std::filesystem::path&
   while (std::getline(in, line)) {
     std::stringstream ss(line);
     std::size_t k = 0;
-    for (std::string f; std::getline(ss, f, ',') && k < names.size(); ++k) cols[names[k]].push_back(std::strtod(f.c_str(), nullptr));
+    for (std::string f; std::getline(ss, f, ',') && k < names.size(); ++k)
+      cols[names[k]].push_back(std::strtod(f.c_str(), nullptr));
   }
   return cols;
 }
@@ -113,8 +114,8 @@ TEST(OedometerProgram, VoidRatioFromHeightMatchesGrainVolume) {
 }
 
 TEST(OedometerProgram, ConservesGrainsAndAccountsForTheLeveling) {
-  const RunResult run = run_case("conservation", {"stage[3].max_time=0.01", "stage[5].wall_pressure_above.value=5e3", "stage[6].time=0.002",
-                                                  "stage[7].time=0.002"});
+  const RunResult run = run_case("conservation", {"stage[3].max_time=0.01", "stage[5].wall_pressure_above.value=5e3",
+                                                  "stage[6].time=0.002", "stage[7].time=0.002"});
   const sim::Simulation& s = run.r->sim();
   const RunnerState& st = run.r->state();
   ASSERT_EQ(st.pours.size(), 1u);
@@ -166,7 +167,8 @@ TEST(OedometerProgram, ForceBalanceAndServoHold) {
   const double n_top = wall(s, "top").force.z;         // the grains push the top plate up (+z)
   const double n_bottom = -wall(s, "bottom").force.z;  // and the bottom plate down
   const double f_side_z = -wall(s, "side").force.z;    // friction: the side wall carries part of the load
-  EXPECT_NEAR(n_bottom, n_top + w - f_side_z, 0.01 * n_bottom) << "top " << n_top << " N, W " << w << " N, side " << f_side_z << " N";
+  EXPECT_NEAR(n_bottom, n_top + w - f_side_z, 0.01 * n_bottom)
+      << "top " << n_top << " N, W " << w << " N, side " << f_side_z << " N";
   EXPECT_NEAR(n_top / A, 5e3, 0.02 * 5e3);
   // during the hold at 20 kPa (after its first fifth) the plate's stress from the engine's wall
   // total stays within 2 % of the target
@@ -198,7 +200,8 @@ TEST(OedometerProgram, WallPressureAboveEndsTheCompressionAtTheFirstCrossing) {
   bool seen_end = false;
   for (std::size_t k = 0; k < step.size(); ++k) {
     if (step[k] <= static_cast<double>(comp.step_start) || step[k] > static_cast<double>(comp.step_end)) continue;
-    if (step[k] < static_cast<double>(comp.step_end)) EXPECT_LT(fz[k] / A, 20e3) << step[k];
+    if (step[k] < static_cast<double>(comp.step_end))
+      EXPECT_LT(fz[k] / A, 20e3) << step[k];
     else {
       EXPECT_GE(fz[k] / A, 20e3 * (1 - 1e-12));
       seen_end = true;

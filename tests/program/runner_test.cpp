@@ -125,7 +125,9 @@ TEST(Runner, WritesOutputs) {
   std::ifstream s(dir / "series.csv");
   std::string header;
   std::getline(s, header);
-  EXPECT_EQ(header.rfind("time [s],step [-],kinetic_energy [J],rotational_energy [J],contacts [-],coordination [-]", 0), 0u) << header;
+  EXPECT_EQ(header.rfind("time [s],step [-],kinetic_energy [J],rotational_energy [J],contacts [-],coordination [-]", 0),
+            0u)
+      << header;
   EXPECT_NE(header.find("wall.floor.fz [N]"), std::string::npos);
   EXPECT_NE(header.find("wall.floor.z [m]"), std::string::npos);
   std::size_t rows = 0;

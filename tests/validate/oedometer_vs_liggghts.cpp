@@ -57,18 +57,18 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr real_t R_cyl = 5e-3, L_cyl = 6e-3;        // container [m]
-constexpr real_t d_min = 0.6e-3, d_max = 1.16e-3;   // [m]
-constexpr real_t V_gr = 0.2257e-6;                  // grain volume [m^3]
+constexpr real_t R_cyl = 5e-3, L_cyl = 6e-3;       // container [m]
+constexpr real_t d_min = 0.6e-3, d_max = 1.16e-3;  // [m]
+constexpr real_t V_gr = 0.2257e-6;                 // grain volume [m^3]
 constexpr real_t rho = 2650, E = 73e9, nu = 0.17, e_n = 0.5, mu = 0.2, mu_r = 0.01;
-constexpr real_t dt = 1.5e-7;                       // [s], half the Rayleigh step of d_min
-constexpr real_t v_plate = 0.02;                    // [m/s]
-constexpr std::int64_t n_steps = 40'000;            // 0.12 mm of plate travel
-constexpr int every = 100;                          // sample every 100 steps (0.3 um of travel)
-constexpr real_t p_floor = 50e3, p_ceil = 400e3;    // compare where both means lie in between
-constexpr real_t p_level = 20e3;                    // surface levelled at 20 kPa before the export
-constexpr int n_real = 6;                           // realisations per code and rolling model
-constexpr real_t jitter = 1e-12;                    // [m], between realisations
+constexpr real_t dt = 1.5e-7;                     // [s], half the Rayleigh step of d_min
+constexpr real_t v_plate = 0.02;                  // [m/s]
+constexpr std::int64_t n_steps = 40'000;          // 0.12 mm of plate travel
+constexpr int every = 100;                        // sample every 100 steps (0.3 um of travel)
+constexpr real_t p_floor = 50e3, p_ceil = 400e3;  // compare where both means lie in between
+constexpr real_t p_level = 20e3;                  // surface levelled at 20 kPa before the export
+constexpr int n_real = 6;                         // realisations per code and rolling model
+constexpr real_t jitter = 1e-12;                  // [m], between realisations
 const real_t area = pi * R_cyl * R_cyl;
 
 using Clock = std::chrono::steady_clock;
@@ -253,7 +253,8 @@ void write_data(const fs::path& file, const std::vector<Grain>& g, real_t z_hi) 
   std::fprintf(f, "granum packing for LIGGGHTS (atom_style granular: id type diameter density x y z)\n\n");
   std::fprintf(f, "%zu atoms\n1 atom types\n\n", g.size());
   const real_t b = R_cyl + 1.5e-3;
-  std::fprintf(f, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nAtoms\n\n", -b, b, -b, b, -1e-3, z_hi);
+  std::fprintf(f, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nAtoms\n\n", -b, b, -b, b, -1e-3,
+               z_hi);
   for (std::size_t k = 0; k < g.size(); ++k)
     std::fprintf(f, "%zu 1 %.17g %.17g %.17g %.17g %.17g\n", k + 1, 2 * g[k].r, rho, g[k].x.x, g[k].x.y, g[k].x.z);
   std::fclose(f);
@@ -361,7 +362,8 @@ struct Agreement {
 real_t u_of(std::size_t k) { return static_cast<real_t>((k + 1) * every) * v_plate * dt; }
 
 // Relative difference a/b - 1 over the samples where both lie in [p_floor, p_ceil].
-Agreement agreement(const std::vector<real_t>& a, const std::vector<real_t>& b, const std::vector<real_t>* se = nullptr) {
+Agreement agreement(const std::vector<real_t>& a, const std::vector<real_t>& b,
+                    const std::vector<real_t>* se = nullptr) {
   Agreement r;
   real_t s2 = 0, e2 = 0;
   for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k) {
@@ -388,7 +390,8 @@ real_t u_at(const std::vector<real_t>& c, real_t p) {
 }
 
 TEST(ValidateLiggghts, OedometerPlatePressureMatches) {
-  if (!have_liggghts()) GTEST_SKIP() << "liggghts is not on the PATH (Debian package `liggghts`); nothing to compare with";
+  if (!have_liggghts())
+    GTEST_SKIP() << "liggghts is not on the PATH (Debian package `liggghts`); nothing to compare with";
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress lines as they come
   const auto t0 = Clock::now();
   char tmpl[] = "/tmp/granum_validate_liggghts_XXXXXX";
@@ -412,7 +415,8 @@ TEST(ValidateLiggghts, OedometerPlatePressureMatches) {
   const std::vector<std::string> tags{"none", "cdt"};
   {
     std::ofstream sh(dir / "run_liggghts.sh");
-    sh << "#!/bin/sh\n# the LIGGGHTS half of tests/validate/oedometer_vs_liggghts.cpp\ncd \"$(dirname \"$0\")\" || exit 1\n";
+    sh << "#!/bin/sh\n# the LIGGGHTS half of tests/validate/oedometer_vs_liggghts.cpp\ncd \"$(dirname \"$0\")\" || "
+          "exit 1\n";
     for (int r = 0; r < n_real; ++r) {
       const std::string data = "packing_" + std::to_string(r) + ".data";
       write_data(dir / data, jittered(grains, r), z_top + 1e-3);
@@ -427,7 +431,8 @@ TEST(ValidateLiggghts, OedometerPlatePressureMatches) {
   const auto tl = Clock::now();
   double wall_l = 0;
   auto liggghts = std::async(std::launch::async, [&] {
-    const int rc = std::system(("sh '" + (dir / "run_liggghts.sh").string() + "' > '" + (dir / "liggghts.out").string() + "' 2>&1").c_str());
+    const int rc = std::system(
+        ("sh '" + (dir / "run_liggghts.sh").string() + "' > '" + (dir / "liggghts.out").string() + "' 2>&1").c_str());
     wall_l = seconds_since(tl);
     return rc;
   });
@@ -447,8 +452,9 @@ TEST(ValidateLiggghts, OedometerPlatePressureMatches) {
     std::getline(f, id);
     FAIL() << "liggghts failed on " << id << ":\n" << tail_of(dir / ("screen_" + id + ".txt"));
   }
-  std::printf("%d realisations x 2 rolling models, %lld steps each: granum %.0f s, LIGGGHTS %.0f s (wall, in parallel)\n",
-              n_real, static_cast<long long>(n_steps), wall_g, wall_l);
+  std::printf(
+      "%d realisations x 2 rolling models, %lld steps each: granum %.0f s, LIGGGHTS %.0f s (wall, in parallel)\n",
+      n_real, static_cast<long long>(n_steps), wall_g, wall_l);
   for (std::size_t t = 0; t < tags.size(); ++t)
     for (int r = 0; r < n_real; ++r) {
       li[t].push_back(read_liggghts(dir / ("force_" + tags[t] + "_" + std::to_string(r) + ".txt")));
@@ -482,16 +488,19 @@ TEST(ValidateLiggghts, OedometerPlatePressureMatches) {
       }
     }
     const Agreement m = agreement(g.mean, l.mean, &se);
-    std::printf("%s, single runs: granum vs LIGGGHTS from the same packing %.2f %% RMS (max %.2f %%); "
-                "a 1e-12 m jitter moves granum by %.2f %%, LIGGGHTS by %.2f %% RMS\n",
-                label, 100 * pair_rms, 100 * pair_max, 100 * self_g, 100 * self_l);
-    std::printf("%s, ensemble means, %d samples in [%.0f, %.0f] kPa: RMS relative difference %.2f %%, max %.2f %% "
-                "(at u = %.1f um); standard error of the difference %.2f %% RMS\n",
-                label, m.n, 1e-3 * p_floor, 1e-3 * p_ceil, 100 * m.rms, 100 * m.max, 1e6 * m.u_at_max, 100 * m.se_rms);
+    std::printf(
+        "%s, single runs: granum vs LIGGGHTS from the same packing %.2f %% RMS (max %.2f %%); "
+        "a 1e-12 m jitter moves granum by %.2f %%, LIGGGHTS by %.2f %% RMS\n",
+        label, 100 * pair_rms, 100 * pair_max, 100 * self_g, 100 * self_l);
+    std::printf(
+        "%s, ensemble means, %d samples in [%.0f, %.0f] kPa: RMS relative difference %.2f %%, max %.2f %% "
+        "(at u = %.1f um); standard error of the difference %.2f %% RMS\n",
+        label, m.n, 1e-3 * p_floor, 1e-3 * p_ceil, 100 * m.rms, 100 * m.max, 1e6 * m.u_at_max, 100 * m.se_rms);
     // Displacement to reach a pressure, per realisation (the paper's measure: 400 kPa at 0.076 mm).
     // It scatters far less than the pressure at a given displacement, where the curve is steep.
     std::printf("%s: plate displacement to reach p, mean (sd) of %d realisations\n", label, n_real);
-    std::printf("  %7s %16s %16s %9s %9s %8s\n", "p [kPa]", "granum [um]", "LIGGGHTS [um]", "diff[um]", "SE [um]", "diff[%]");
+    std::printf("  %7s %16s %16s %9s %9s %8s\n", "p [kPa]", "granum [um]", "LIGGGHTS [um]", "diff[um]", "SE [um]",
+                "diff[%]");
     for (real_t pl : {20e3, 50e3, 100e3, 200e3, 300e3, 400e3}) {
       std::vector<real_t> ug, ul;
       for (int r = 0; r < n_real; ++r) {
@@ -519,11 +528,13 @@ TEST(ValidateLiggghts, OedometerPlatePressureMatches) {
     std::ofstream csv(dir / ("compare_" + tags[t] + ".csv"));
     csv << "u_m,p_granum_mean_Pa,p_liggghts_mean_Pa,sd_granum_Pa,sd_liggghts_Pa\n";
     csv.precision(10);
-    for (std::size_t k = 0; k < n; ++k) csv << u_of(k) << ',' << g.mean[k] << ',' << l.mean[k] << ',' << g.sd[k] << ',' << l.sd[k] << '\n';
+    for (std::size_t k = 0; k < n; ++k)
+      csv << u_of(k) << ',' << g.mean[k] << ',' << l.mean[k] << ',' << g.sd[k] << ',' << l.sd[k] << '\n';
     for (int r = 0; r < n_real; ++r) {
       std::ofstream f(dir / ("granum_" + tags[t] + "_" + std::to_string(r) + ".txt"));
       f.precision(10);
-      for (std::size_t k = 0; k < n; ++k) f << (k + 1) * every << ' ' << gr[t][static_cast<std::size_t>(r)].p[k] << '\n';
+      for (std::size_t k = 0; k < n; ++k)
+        f << (k + 1) * every << ' ' << gr[t][static_cast<std::size_t>(r)].p[k] << '\n';
     }
     // The pressure at a given displacement only as a gross check (docs/validation.md): the curve is
     // so steep that a 1 um shift is 10 % in pressure, and rolling cdt differs by design (below).

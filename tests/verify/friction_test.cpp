@@ -86,7 +86,8 @@ Oblique oblique(real_t e, real_t mu, real_t kappa) {
 
 TEST(Friction, ObliqueImpactGrossSlidingMatchesRigidBodyLimit) {
   const Oblique o = oblique(1.0, 0.3, 1.0);
-  std::printf("[friction] oblique e=1: v_t'/ref = %.6f, omega'/ref = %.6f, e = %.6f\n", o.vt_ratio, o.w_ratio, o.e_meas);
+  std::printf("[friction] oblique e=1: v_t'/ref = %.6f, omega'/ref = %.6f, e = %.6f\n", o.vt_ratio, o.w_ratio,
+              o.e_meas);
   EXPECT_NEAR(o.vt_ratio, 1.0, 0.01);
   EXPECT_NEAR(o.w_ratio, 1.0, 0.01);
   EXPECT_NEAR(o.e_meas, 1.0, 0.01);
@@ -141,10 +142,11 @@ TEST(Friction, ObliqueImpactWithDampingAttractiveTail) {
   const real_t kappa = (d.pos + d.neg) / (d.pos - d.neg);
   const Oblique plain = oblique(e, mu, 1.0);
   const Oblique o = oblique(e, mu, kappa);
-  std::printf("[friction] oblique e=0.5: kappa = %.5f (attractive impulse %.4f of m v_n); against the rigid-body"
-              " formula v_t'/ref = %.6f, omega'/ref = %.6f; with mu -> kappa mu: v_t'/ref = %.6f, omega'/ref = %.6f;"
-              " e = %.6f\n",
-              kappa, d.neg, plain.vt_ratio, plain.w_ratio, o.vt_ratio, o.w_ratio, o.e_meas);
+  std::printf(
+      "[friction] oblique e=0.5: kappa = %.5f (attractive impulse %.4f of m v_n); against the rigid-body"
+      " formula v_t'/ref = %.6f, omega'/ref = %.6f; with mu -> kappa mu: v_t'/ref = %.6f, omega'/ref = %.6f;"
+      " e = %.6f\n",
+      kappa, d.neg, plain.vt_ratio, plain.w_ratio, o.vt_ratio, o.w_ratio, o.e_meas);
   EXPECT_NEAR(d.e, e, 1e-5);
   EXPECT_NEAR(o.e_meas / e, 1.0, 0.01);
   EXPECT_NEAR(o.w_ratio, 1.0, 0.01);
@@ -220,10 +222,10 @@ TEST(RollingResistance, CdtSpinDecaysLinearlyAndStops) {
   std::printf("[rolling] cdt: decay rate / (5 mu_r g / 2R) = %.6f; omega after stop = %.3e rad/s\n", rate / rate_ref,
               w_end);
   EXPECT_NEAR(rate / rate_ref, 1.0, 0.01);
-  EXPECT_GE(w_end, 0.0);                        // no reversal
-  EXPECT_LT(std::fabs(w_end), rate_ref * dt);   // stopped
+  EXPECT_GE(w_end, 0.0);                       // no reversal
+  EXPECT_LT(std::fabs(w_end), rate_ref * dt);  // stopped
   EXPECT_NEAR(spin(s).x, 0.0, 1e-12);
-  EXPECT_NEAR(vel(s).x, 0.0, 1e-12);            // frictionless: no translation
+  EXPECT_NEAR(vel(s).x, 0.0, 1e-12);  // frictionless: no translation
 }
 
 }  // namespace

@@ -95,11 +95,9 @@ Worst check(const char* name, real_t gamma, int n_pairs) {
     random_pair(rng, a, b);
     const state::PairParams p = random_params(rng, gamma);
     const Vec3 d = a.x - b.x;
-    const ContactGeometry g =
-        pair_geometry(d, norm(d), a.r, b.r, a.m, b.m, a.inv_i, b.inv_i, a.v, b.v, a.w, b.w);
+    const ContactGeometry g = pair_geometry(d, norm(d), a.r, b.r, a.m, b.m, a.inv_i, b.inv_i, a.v, b.v, a.w, b.w);
     const Vec3 dr = b.x - a.x;
-    const ContactGeometry gs =
-        pair_geometry(dr, norm(dr), b.r, a.r, b.m, a.m, b.inv_i, a.inv_i, b.v, a.v, b.w, a.w);
+    const ContactGeometry gs = pair_geometry(dr, norm(dr), b.r, a.r, b.m, a.m, b.inv_i, a.inv_i, b.v, a.v, b.w, a.w);
     ContactHistory h = random_history(rng, g.n, 1e-5 * std::min(a.r, b.r));
     ContactHistory hs;
     hs.xi = -h.xi;
@@ -113,11 +111,10 @@ Worst check(const char* name, real_t gamma, int n_pairs) {
     const Vec3 tsum = f.t_i + f.t_j + cross(a.x, f.f) + cross(b.x, -f.f);
     worst.torque = std::max(worst.torque, norm(tsum) / scale);
     // exchange
-    worst.swap = std::max({worst.swap, norm(f.f + fs.f) / (fmag + 1e-300),
-                           norm(f.t_i - fs.t_j) / (norm(f.t_i) + 1e-300),
-                           norm(f.t_j - fs.t_i) / (norm(f.t_j) + 1e-300),
-                           norm(h.xi + hs.xi) / (norm(h.xi) + 1e-300),
-                           norm(h.m_roll + hs.m_roll) / (norm(h.m_roll) + 1e-300)});
+    worst.swap =
+        std::max({worst.swap, norm(f.f + fs.f) / (fmag + 1e-300), norm(f.t_i - fs.t_j) / (norm(f.t_i) + 1e-300),
+                  norm(f.t_j - fs.t_i) / (norm(f.t_j) + 1e-300), norm(h.xi + hs.xi) / (norm(h.xi) + 1e-300),
+                  norm(h.m_roll + hs.m_roll) / (norm(h.m_roll) + 1e-300)});
     // Coulomb: |F_t| <= mu |F_n| (tangential part of F)
     const real_t fn = dot(f.f, g.n);
     const Vec3 ft = f.f - fn * g.n;
@@ -136,17 +133,29 @@ void expect_symmetric(const char* name) {
     EXPECT_LT(w.torque, 1e-12) << name << " gamma=" << gamma;
     EXPECT_LT(w.swap, 1e-12) << name << " gamma=" << gamma;
     EXPECT_LT(w.force, 1e-12) << name << " gamma=" << gamma;
-    EXPECT_GT(w.slides, 0) << name;      // both regimes are exercised
+    EXPECT_GT(w.slides, 0) << name;  // both regimes are exercised
     EXPECT_LT(w.slides, 2000) << name;
   }
 }
 
-TEST(PairSymmetry, HertzMindlinNoRolling) { expect_symmetric<Law<Hertz, MindlinTangential, NoRolling>>("hertz+mindlin"); }
-TEST(PairSymmetry, HertzMindlinCdt) { expect_symmetric<Law<Hertz, MindlinTangential, CdtRolling>>("hertz+mindlin+cdt"); }
-TEST(PairSymmetry, HertzMindlinEpsd) { expect_symmetric<Law<Hertz, MindlinTangential, EpsdRolling>>("hertz+mindlin+epsd"); }
-TEST(PairSymmetry, LinearNoRolling) { expect_symmetric<Law<LinearSpring, LinearTangential, NoRolling>>("linear+linear"); }
-TEST(PairSymmetry, LinearCdt) { expect_symmetric<Law<LinearSpring, LinearTangential, CdtRolling>>("linear+linear+cdt"); }
-TEST(PairSymmetry, LinearEpsd) { expect_symmetric<Law<LinearSpring, LinearTangential, EpsdRolling>>("linear+linear+epsd"); }
+TEST(PairSymmetry, HertzMindlinNoRolling) {
+  expect_symmetric<Law<Hertz, MindlinTangential, NoRolling>>("hertz+mindlin");
+}
+TEST(PairSymmetry, HertzMindlinCdt) {
+  expect_symmetric<Law<Hertz, MindlinTangential, CdtRolling>>("hertz+mindlin+cdt");
+}
+TEST(PairSymmetry, HertzMindlinEpsd) {
+  expect_symmetric<Law<Hertz, MindlinTangential, EpsdRolling>>("hertz+mindlin+epsd");
+}
+TEST(PairSymmetry, LinearNoRolling) {
+  expect_symmetric<Law<LinearSpring, LinearTangential, NoRolling>>("linear+linear");
+}
+TEST(PairSymmetry, LinearCdt) {
+  expect_symmetric<Law<LinearSpring, LinearTangential, CdtRolling>>("linear+linear+cdt");
+}
+TEST(PairSymmetry, LinearEpsd) {
+  expect_symmetric<Law<LinearSpring, LinearTangential, EpsdRolling>>("linear+linear+epsd");
+}
 
 template <class>
 struct Parts;

@@ -37,11 +37,11 @@ real_t zeta_of(real_t e) {
 }
 
 struct Measured {
-  real_t e = 0;          // rebound / approach normal speed
-  real_t t_c = 0;        // measured contact time [s]
-  real_t t_ref = 0;      // closed-form contact time [s] (linear: damped; Hertz: elastic)
-  real_t overlap = 0;    // peak overlap / R
-  real_t energy = 0;     // KE after / KE before
+  real_t e = 0;        // rebound / approach normal speed
+  real_t t_c = 0;      // measured contact time [s]
+  real_t t_ref = 0;    // closed-form contact time [s] (linear: damped; Hertz: elastic)
+  real_t overlap = 0;  // peak overlap / R
+  real_t energy = 0;   // KE after / KE before
 };
 
 // One normal impact of a grain on a rigid plane at speed v. For the linear law the grain's k_n is
@@ -105,8 +105,7 @@ TEST_P(Sweep, HertzTsujiReturnsInputRestitution) {
       EXPECT_NEAR(m.e / e, 1.0, 0.01) << g.name << " e=" << e << " v=" << v;
       EXPECT_LT(m.overlap, 0.05) << g.name << " v=" << v;
     }
-  std::printf("[tsuji] %s: worst |e_measured/e - 1| = %.2e over e = 0.1..1, v = 0.39/3.9/39 m/s\n", g.name,
-              worst);
+  std::printf("[tsuji] %s: worst |e_measured/e - 1| = %.2e over e = 0.1..1, v = 0.39/3.9/39 m/s\n", g.name, worst);
 }
 
 // linear preset (viscous damping, k_n = 1e6 N/m): e within 1% and contact time within 0.5% of
@@ -153,8 +152,9 @@ TEST_P(Sweep, HertzEdemIsSpeedIndependent) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Grains, Sweep, ::testing::Values(alumina, cast_iron),
-                         [](const auto& info) { return std::string(info.param.name == alumina.name ? "alumina" : "cast_iron"); });
+INSTANTIATE_TEST_SUITE_P(Grains, Sweep, ::testing::Values(alumina, cast_iron), [](const auto& info) {
+  return std::string(info.param.name == alumina.name ? "alumina" : "cast_iron");
+});
 
 // e = 1 and no friction: the linear spring conserves kinetic energy (physics.md 4; the Hertz case
 // is in impact_test.cpp). Velocity Verlet leaves an O(dt^2) error; 2000 steps per contact.

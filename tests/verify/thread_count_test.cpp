@@ -33,7 +33,7 @@ Final pour(int threads) {
   mt.add(test::rigid(0.5, 0.5, 0.05));
   sim::SimulationConfig cfg;
   cfg.law = contact::ContactLawConfig::preset("hertz_mindlin");
-  cfg.dt = 1e-5;    // 0.26 of the Rayleigh step of the smallest grain (R = 1 mm)
+  cfg.dt = 1e-5;         // 0.26 of the Rayleigh step of the smallest grain (R = 1 mm)
   cfg.parallel_min = 0;  // every loop really runs on `threads` threads, however small
   sim::Simulation s(mt, cfg);
   s.add_wall(test::plane({0, 0, 0}, {0, 0, 1}));

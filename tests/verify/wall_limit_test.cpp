@@ -33,10 +33,16 @@ void peaks(sim::Simulation& s, Run& out) {
     bool touching = false;
     const auto& pc = s.pair_contacts();
     for (std::size_t q = 0; q < pc.size(); ++q)
-      if (pc.touching[q]) { f = pc.id_i[q] == 0 ? pc.f[q] : -pc.f[q]; touching = true; }
+      if (pc.touching[q]) {
+        f = pc.id_i[q] == 0 ? pc.f[q] : -pc.f[q];
+        touching = true;
+      }
     const auto& wc = s.wall_contacts();
     for (std::size_t q = 0; q < wc.size(); ++q)
-      if (wc.touching[q]) { f = wc.f[q]; touching = true; }
+      if (wc.touching[q]) {
+        f = wc.f[q];
+        touching = true;
+      }
     if (touching) {
       began = true;
       out.f_n_max = std::max(out.f_n_max, f.z);
@@ -87,11 +93,13 @@ void compare(const char* preset, real_t e, real_t mu, Vec3 v0) {
   const Run rw = run(preset, true, e, mu, v0);
   const Run rs = run(preset, false, e, mu, v0);
   const test::ImpactResult &w = rw.r, &s = rs.r;
-  const real_t d_f = rw.f_n_max / rs.f_n_max - 1, d_fa = rw.f_abs_max / rs.f_abs_max - 1, d_d = w.delta_max / s.delta_max - 1,
-               d_t = w.t_contact / s.t_contact - 1, d_v = w.v_after.z / s.v_after.z - 1;
-  std::printf("[wall-limit] %s e=%.1f mu=%.1f: plane/sphere - 1: F_n,max %.1e, |F|max %.1e, delta_max %.1e, t_c %.1e,"
-              " v_n' %.1e",
-              preset, e, mu, d_f, d_fa, d_d, d_t, d_v);
+  const real_t d_f = rw.f_n_max / rs.f_n_max - 1, d_fa = rw.f_abs_max / rs.f_abs_max - 1,
+               d_d = w.delta_max / s.delta_max - 1, d_t = w.t_contact / s.t_contact - 1,
+               d_v = w.v_after.z / s.v_after.z - 1;
+  std::printf(
+      "[wall-limit] %s e=%.1f mu=%.1f: plane/sphere - 1: F_n,max %.1e, |F|max %.1e, delta_max %.1e, t_c %.1e,"
+      " v_n' %.1e",
+      preset, e, mu, d_f, d_fa, d_d, d_t, d_v);
   EXPECT_NEAR(d_f, 0, 1e-3) << preset;
   EXPECT_NEAR(d_fa, 0, 1e-3) << preset;
   EXPECT_NEAR(d_d, 0, 1e-3) << preset;

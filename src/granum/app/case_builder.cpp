@@ -35,7 +35,9 @@ std::vector<walls::Wall> make_walls(const WallSpec& s, int material) {
     return out;
   }
   w.name = s.name;
-  w.kind = s.type == "plane" ? walls::WallKind::plane : s.type == "disk" ? walls::WallKind::disk : walls::WallKind::cylinder;
+  w.kind = s.type == "plane"  ? walls::WallKind::plane
+           : s.type == "disk" ? walls::WallKind::disk
+                              : walls::WallKind::cylinder;
   w.point = s.point;
   w.normal = s.normal;
   w.radius = s.radius;
@@ -76,25 +78,28 @@ std::vector<io::ImportedParticle> import(const CaseConfig& c, const ParticleSour
       if (m < 0) {
         std::string all;
         for (const auto& mm : c.materials) all += (all.empty() ? "" : ", ") + mm.m.name;
-        throw InputError(fmt::format("{}:{}: material '{}' is not defined in the case (defined: {})", s.path, p.line, p.material_name, all));
+        throw InputError(fmt::format("{}:{}: material '{}' is not defined in the case (defined: {})", s.path, p.line,
+                                     p.material_name, all));
       }
       p.init.material = m;
     } else {
       const int type = p.init.material + 1;
       if (type < 1 || type > static_cast<int>(s.types.size()))
-        throw InputError(fmt::format("{}:{}: atom type {} has no material; the [[particles]] block at {} maps types 1..{} (types = [...])",
-                                     s.path, p.line, type, s.where, s.types.size()));
+        throw InputError(fmt::format(
+            "{}:{}: atom type {} has no material; the [[particles]] block at {} maps types 1..{} (types = [...])",
+            s.path, p.line, type, s.where, s.types.size()));
       p.init.material = material_index(c, s.types[static_cast<std::size_t>(type - 1)]);
     }
     if (c.materials[static_cast<std::size_t>(p.init.material)].m.rigid)
-      throw InputError(fmt::format("{}:{}: grain of rigid material '{}'; a rigid material is for walls only", s.path, p.line,
-                                   c.materials[static_cast<std::size_t>(p.init.material)].m.name));
+      throw InputError(fmt::format("{}:{}: grain of rigid material '{}'; a rigid material is for walls only", s.path,
+                                   p.line, c.materials[static_cast<std::size_t>(p.init.material)].m.name));
   }
   const std::string rep = io::check_imported(ps, check_box(c), s.overlap_tolerance);
   if (!rep.empty())
-    throw InputError(fmt::format("{}: the particles imported from '{}' are not a valid start:\n{}(overlap_tolerance = {:g}; fix the file, or "
-                                 "use a random insertion and let the grains settle)",
-                                 s.where, s.path, rep, s.overlap_tolerance));
+    throw InputError(fmt::format(
+        "{}: the particles imported from '{}' are not a valid start:\n{}(overlap_tolerance = {:g}; fix the file, or "
+        "use a random insertion and let the grains settle)",
+        s.where, s.path, rep, s.overlap_tolerance));
   return ps;
 }
 
@@ -112,27 +117,34 @@ void check_room(const CaseConfig& c, const ParticleSourceSpec& s, const std::vec
       Vec3 n;
       const real_t g = wall.gap(ps[k].x, ps[k].radius, n);
       if (g < -1e-9 * ps[k].radius) {
-        if (bad == 0 || g < worst) { first = k; worst = g; }
+        if (bad == 0 || g < worst) {
+          first = k;
+          worst = g;
+        }
         ++bad;
       }
     }
     if (!bad) continue;
     const auto& p = ps[first];
     const WallSpec& ws = c.walls[static_cast<std::size_t>(wall_spec[w])];
-    throw InputError(fmt::format(
-        "{}: {} of {} grains of this [[particles]] block lie in wall '{}' ({}, {}), which leaves them no room; the worst, centre "
-        "({:.6g}, {:.6g}, {:.6g}) m with radius {:.4g} m, is {:.4g} m into it. Move the grains or the wall (a plane's normal points "
-        "into the space the grains may occupy; a cylinder holds grains inside its radius)",
-        s.where, bad, ps.size(), wall.name, ws.type, ws.where, p.x.x, p.x.y, p.x.z, p.radius, -worst));
+    throw InputError(
+        fmt::format("{}: {} of {} grains of this [[particles]] block lie in wall '{}' ({}, {}), which leaves them no "
+                    "room; the worst, centre "
+                    "({:.6g}, {:.6g}, {:.6g}) m with radius {:.4g} m, is {:.4g} m into it. Move the grains or the wall "
+                    "(a plane's normal points "
+                    "into the space the grains may occupy; a cylinder holds grains inside its radius)",
+                    s.where, bad, ps.size(), wall.name, ws.type, ws.where, p.x.x, p.x.y, p.x.z, p.radius, -worst));
   }
   if (c.has_domain) {
     for (const auto& p : ps)
       for (int a = 0; a < 3; ++a) {
-        const bool out = c.domain.periodic[a] ? (p.x[a] < c.domain.lo[a] || p.x[a] >= c.domain.hi[a])
-                                              : (p.x[a] - p.radius < c.domain.lo[a] || p.x[a] + p.radius > c.domain.hi[a]);
+        const bool out = c.domain.periodic[a]
+                             ? (p.x[a] < c.domain.lo[a] || p.x[a] >= c.domain.hi[a])
+                             : (p.x[a] - p.radius < c.domain.lo[a] || p.x[a] + p.radius > c.domain.hi[a]);
         if (out)
-          throw InputError(fmt::format("{}: a grain at ({:.6g}, {:.6g}, {:.6g}) m, radius {:.4g} m, is outside [domain] lo..hi along {}",
-                                       s.where, p.x.x, p.x.y, p.x.z, p.radius, "xyz"[a]));
+          throw InputError(fmt::format(
+              "{}: a grain at ({:.6g}, {:.6g}, {:.6g}) m, radius {:.4g} m, is outside [domain] lo..hi along {}",
+              s.where, p.x.x, p.x.y, p.x.z, p.radius, "xyz"[a]));
       }
   }
 }
@@ -155,7 +167,8 @@ real_t source_rayleigh(const CaseConfig& c, const ParticleSourceSpec& s) {
     const state::Material& mm = c.materials[static_cast<std::size_t>(m)].m;
     return integrate::rayleigh_step(r, mm.density, mm.shear_modulus(), mm.nu);
   };
-  if (s.kind == SourceKind::lattice || s.kind == SourceKind::random) return step(s.r_min, material_index(c, s.material));
+  if (s.kind == SourceKind::lattice || s.kind == SourceKind::random)
+    return step(s.r_min, material_index(c, s.material));
   real_t best = std::numeric_limits<real_t>::max();
   for (const auto& p : import(c, s)) best = std::min(best, step(p.init.radius, p.init.material));
   return best;
@@ -190,12 +203,15 @@ std::int64_t insert_sources(const CaseConfig& c, sim::Simulation& sim, const std
         const real_t region = (s.hi.x - s.lo.x) * (s.hi.y - s.lo.y) * (s.hi.z - s.lo.z);
         real_t vol = 0;
         for (const auto& g : r.grains) vol += (4.0 / 3.0) * pi * g.radius * g.radius * g.radius;
-        throw InputError(fmt::format(
-            "{}: random insertion placed only {} grains ({} requested) in the region after {} attempts: solid fraction reached {:.3f} "
-            "of the region. Random insertion jams near 0.3; enlarge the region (e.g. pour from a taller one), lower count/volume, or "
-            "insert in several stages",
-            s.where, r.grains.size(), s.count > 0 ? fmt::format("{}", s.count) : fmt::format("volume {:g} m^3", s.volume), r.attempts,
-            vol / region));
+        throw InputError(
+            fmt::format("{}: random insertion placed only {} grains ({} requested) in the region after {} attempts: "
+                        "solid fraction reached {:.3f} "
+                        "of the region. Random insertion jams near 0.3; enlarge the region (e.g. pour from a taller "
+                        "one), lower count/volume, or "
+                        "insert in several stages",
+                        s.where, r.grains.size(),
+                        s.count > 0 ? fmt::format("{}", s.count) : fmt::format("volume {:g} m^3", s.volume), r.attempts,
+                        vol / region));
       }
       ps = r.grains;
     } else {
@@ -236,25 +252,31 @@ BuiltCase build_case(const CaseConfig& c, const BuildOptions& opt) {
   b.dt_rayleigh = std::numeric_limits<real_t>::max();
   for (const auto& s : c.sources) {
     b.dt_rayleigh = std::min(b.dt_rayleigh, source_rayleigh(c, s));
-    if (s.kind == SourceKind::lattice) b.planned_particles += static_cast<std::int64_t>(s.counts[0]) * s.counts[1] * s.counts[2];
+    if (s.kind == SourceKind::lattice)
+      b.planned_particles += static_cast<std::int64_t>(s.counts[0]) * s.counts[1] * s.counts[2];
     else if (s.pour)
-      b.planned_particles += s.count > 0 ? s.count
-                                         : static_cast<std::int64_t>(std::llround(s.volume / (pi / 6 * make_distribution(s.dist).mean_d3())));
+      b.planned_particles +=
+          s.count > 0
+              ? s.count
+              : static_cast<std::int64_t>(std::llround(s.volume / (pi / 6 * make_distribution(s.dist).mean_d3())));
     else if (s.kind == SourceKind::random)
       b.planned_particles += s.count > 0 ? s.count
-                                         : static_cast<std::int64_t>(std::ceil(s.volume / ((4.0 / 3.0) * pi * std::pow(0.5 * (s.r_min + s.r_max), 3))));
+                                         : static_cast<std::int64_t>(std::ceil(
+                                               s.volume / ((4.0 / 3.0) * pi * std::pow(0.5 * (s.r_min + s.r_max), 3))));
   }
   const SimulationSpec& ss = c.simulation;
   b.dt = ss.dt ? *ss.dt : *ss.dt_rayleigh_fraction * b.dt_rayleigh;
   const real_t ratio = b.dt / b.dt_rayleigh;
   if (ratio > 1)
-    throw InputError(fmt::format("{}: simulation.dt = {:.4g} s exceeds the Rayleigh step of the smallest grain, dt_R = {:.4g} s (dt/dt_R = "
-                                 "{:.3g}); the integration would be unstable. Expected dt <= 0.3 dt_R = {:.4g} s",
-                                 ss.where_dt, b.dt, b.dt_rayleigh, ratio, 0.3 * b.dt_rayleigh));
+    throw InputError(fmt::format(
+        "{}: simulation.dt = {:.4g} s exceeds the Rayleigh step of the smallest grain, dt_R = {:.4g} s (dt/dt_R = "
+        "{:.3g}); the integration would be unstable. Expected dt <= 0.3 dt_R = {:.4g} s",
+        ss.where_dt, b.dt, b.dt_rayleigh, ratio, 0.3 * b.dt_rayleigh));
   if (ratio > 0.3)
-    b.warnings.push_back(fmt::format("{}: dt = {:.4g} s is {:.3g} of the Rayleigh step dt_R = {:.4g} s; practice is 0.1-0.3 dt_R, above that "
-                                     "dense packings may blow up",
-                                     ss.where_dt, b.dt, ratio, b.dt_rayleigh));
+    b.warnings.push_back(fmt::format(
+        "{}: dt = {:.4g} s is {:.3g} of the Rayleigh step dt_R = {:.4g} s; practice is 0.1-0.3 dt_R, above that "
+        "dense packings may blow up",
+        ss.where_dt, b.dt, ratio, b.dt_rayleigh));
 
   sim::SimulationConfig cfg;
   cfg.law = c.law;

@@ -36,8 +36,8 @@ BuiltCase build_case(const CaseConfig& c, const BuildOptions& opt = {});
 std::int64_t insert_sources(const CaseConfig& c, sim::Simulation& sim, const std::string& stage);
 
 // Grains that lie in a wall (or outside [domain]): an InputError naming the source and the wall.
-void check_room(const CaseConfig& c, const ParticleSourceSpec& s, const std::vector<state::ParticleInit>& ps, const sim::Simulation& sim,
-                const std::vector<int>& wall_spec);
+void check_room(const CaseConfig& c, const ParticleSourceSpec& s, const std::vector<state::ParticleInit>& ps,
+                const sim::Simulation& sim, const std::vector<int>& wall_spec);
 
 // The Simulation's walls built from one [[wall]] (a box gives up to six planes).
 std::vector<walls::Wall> make_walls(const WallSpec& w, int material);

@@ -25,8 +25,8 @@ struct SimulationSpec {
   real_t local_damping = 0;                    // [-], [0, 1)
   real_t max_overlap = 0.1;                    // [-], (0, 1]
   std::uint64_t seed = 1;
-  int threads = 0;                             // 0: OpenMP default
-  std::string where_dt;                        // where dt or dt_rayleigh_fraction was given
+  int threads = 0;       // 0: OpenMP default
+  std::string where_dt;  // where dt or dt_rayleigh_fraction was given
 };
 
 struct MaterialSpec {
@@ -44,12 +44,12 @@ struct PairSpec {
 //   v = clamp(alpha A / (K_w dt + C_w) (sigma_target - N_w / A), -max_speed, max_speed)
 // A target force F is a target stress F / A with A = 1 m^2.
 struct ServoSpec {
-  real_t pressure = 0;      // sigma_target [Pa] (or the force [N] when by_force)
-  real_t area = 0;          // A [m^2]; 0 until resolved from [oedometer] or the disk radius
-  bool by_force = false;    // given as force = F [N]: area 1 m^2
-  real_t alpha = 0.5;       // [-], (0, 1)
-  real_t max_speed = 0;     // [m/s]
-  real_t ramp_time = 0;     // [s]; > 0: the target goes linearly from the stage-start load to pressure
+  real_t pressure = 0;    // sigma_target [Pa] (or the force [N] when by_force)
+  real_t area = 0;        // A [m^2]; 0 until resolved from [oedometer] or the disk radius
+  bool by_force = false;  // given as force = F [N]: area 1 m^2
+  real_t alpha = 0.5;     // [-], (0, 1)
+  real_t max_speed = 0;   // [m/s]
+  real_t ramp_time = 0;   // [s]; > 0: the target goes linearly from the stage-start load to pressure
   std::string where;
 };
 
@@ -65,9 +65,9 @@ struct WallSpec {
   std::string material;
   Vec3 point{}, normal{0, 0, 1};
   real_t radius = 0, length = 0;
-  Vec3 lo{}, hi{};                 // box
-  std::vector<std::string> open;   // box faces left out: xlo xhi ylo yhi zlo zhi
-  MotionSpec motion;               // from t = 0; table times are absolute
+  Vec3 lo{}, hi{};                // box
+  std::vector<std::string> open;  // box faces left out: xlo xhi ylo yhi zlo zhi
+  MotionSpec motion;              // from t = 0; table times are absolute
   std::string where;
 };
 
@@ -75,27 +75,27 @@ enum class SourceKind { file, dump, lattice, random };
 
 // A grain size distribution (generate/size_distribution.hpp), diameters [m].
 struct DistributionSpec {
-  std::string kind;                         // uniform_number | uniform_volume | sieve | mixture; "" for radius/diameter/ranges
-  real_t d_min = 0, d_max = 0;              // uniform_* (and the constant size: d_min = d_max)
-  std::vector<real_t> sizes, passing;       // sieve: sizes [m] increasing, passing mass fractions [-] 0 .. 1
+  std::string kind;             // uniform_number | uniform_volume | sieve | mixture; "" for radius/diameter/ranges
+  real_t d_min = 0, d_max = 0;  // uniform_* (and the constant size: d_min = d_max)
+  std::vector<real_t> sizes, passing;            // sieve: sizes [m] increasing, passing mass fractions [-] 0 .. 1
   std::vector<real_t> fr_min, fr_max, fr_share;  // mixture fractions [m], [m], mass share [-]
-  std::vector<real_t> report_sizes;         // sizes [m] at which the realised passing is reported
+  std::vector<real_t> report_sizes;              // sizes [m] at which the realised passing is reported
 };
 
 struct ParticleSourceSpec {
   SourceKind kind = SourceKind::lattice;
-  std::string stage;              // insert at the start of this stage; empty: before the first
-  std::string material;           // lattice, random, and the default of a file
-  Vec3 velocity{};                // lattice, random [m/s]
+  std::string stage;     // insert at the start of this stage; empty: before the first
+  std::string material;  // lattice, random, and the default of a file
+  Vec3 velocity{};       // lattice, random [m/s]
   // file / dump
-  std::string path;               // resolved against the case file's folder
-  std::vector<std::string> types; // dump: material of type 1, 2, ...
+  std::string path;                 // resolved against the case file's folder
+  std::vector<std::string> types;   // dump: material of type 1, 2, ...
   real_t overlap_tolerance = 1e-6;  // [-] of the smaller radius
   // lattice
   Vec3 origin{}, spacing{};
   int counts[3] = {0, 0, 0};
   // lattice and random
-  real_t r_min = 0, r_max = 0;    // [m]; lattice uses r_min
+  real_t r_min = 0, r_max = 0;  // [m]; lattice uses r_min
   // random
   Vec3 lo{}, hi{};
   std::int64_t count = 0;         // grains, or 0 when volume is given
@@ -105,11 +105,11 @@ struct ParticleSourceSpec {
   // pour (generate::Pour): a random source with a diameter_distribution, a cylinder region,
   // a mass or batch_every
   bool pour = false;
-  bool cylinder = false;          // region: vertical cylinder instead of the box lo..hi
-  Vec3 cyl_center{};              // [x, y, z_min] [m]
+  bool cylinder = false;                  // region: vertical cylinder instead of the box lo..hi
+  Vec3 cyl_center{};                      // [x, y, z_min] [m]
   real_t cyl_radius = 0, cyl_height = 0;  // [m]
   DistributionSpec dist;
-  real_t batch_every = 0;         // [s]; 0: one batch (left-over grains are an error)
+  real_t batch_every = 0;  // [s]; 0: one batch (left-over grains are an error)
   std::string where;
 };
 
@@ -126,55 +126,55 @@ enum class EndKind {
 
 struct StageWallMotion {
   std::string wall;
-  MotionSpec motion;              // table times relative to the stage start
+  MotionSpec motion;  // table times relative to the stage start
 };
 
 struct StageSpec {
   std::string name, kind;
   EndKind end = EndKind::time;
-  real_t value = 0;               // [s], [steps], [J], [N], [Pa], [m]
-  std::string wall;               // wall conditions
+  real_t value = 0;                  // [s], [steps], [J], [N], [Pa], [m]
+  std::string wall;                  // wall conditions
   std::string component = "normal";  // wall_force_above: normal | x | y | z | magnitude
-  real_t area = 0;                // wall_pressure_above [m^2]
-  real_t min_time = 0;            // [s], conditions other than time/steps
-  std::optional<real_t> max_time; // [s]; the stage ends with a warning when reached
-  std::int64_t check_every = 100; // [steps], kinetic_energy_below
+  real_t area = 0;                   // wall_pressure_above [m^2]
+  real_t min_time = 0;               // [s], conditions other than time/steps
+  std::optional<real_t> max_time;    // [s]; the stage ends with a warning when reached
+  std::int64_t check_every = 100;    // [steps], kinetic_energy_below
   std::optional<Vec3> gravity;
   std::vector<StageWallMotion> walls;
-  bool poured = false;            // the end condition counts only once every pour has inserted all its grains
+  bool poured = false;                 // the end condition counts only once every pour has inserted all its grains
   std::optional<real_t> remove_above;  // leveling at the stage start: remove grains above this z [m]
-  bool remove_by_top = false;     // by the grain's top (z + r) instead of its centre
+  bool remove_by_top = false;          // by the grain's top (z + r) instead of its centre
   std::string where;
 };
 
 // [oedometer]: the cell and what the runner measures on it (measure/oedometer.hpp).
 struct OedometerSpec {
-  std::string top, bottom, side;  // wall names (side: a cylinder; optional)
+  std::string top, bottom, side;                        // wall names (side: a cylinder; optional)
   int top_wall = -1, bottom_wall = -1, side_wall = -1;  // indices into CaseConfig::walls
-  real_t radius = 0;              // cell radius R [m] (default: the side cylinder's)
-  real_t height = 0;              // nominal height H [m] for e0 from the cylinder volume; 0: the plate gap at the start
-  std::string start;              // stage whose start is the reference (u = 0, e0)
-  real_t target_pressure = 0;     // [Pa]; 0: none
-  std::vector<real_t> load_steps; // [Pa], for E_oed per step
-  real_t drop_threshold = 0.02;   // [-] relative pressure drop reported
-  real_t inertial_limit = 1e-3;   // [-]
-  real_t balance_limit = 0.05;    // [-]
-  real_t min_pressure = 0;        // [Pa]: below it I and the balance are not checked; 0: 1 % of the largest target
-  int tangent_window = 5;         // [rows], smoothing of the tangent modulus
+  real_t radius = 0;                                    // cell radius R [m] (default: the side cylinder's)
+  real_t height = 0;           // nominal height H [m] for e0 from the cylinder volume; 0: the plate gap at the start
+  std::string start;           // stage whose start is the reference (u = 0, e0)
+  real_t target_pressure = 0;  // [Pa]; 0: none
+  std::vector<real_t> load_steps;  // [Pa], for E_oed per step
+  real_t drop_threshold = 0.02;    // [-] relative pressure drop reported
+  real_t inertial_limit = 1e-3;    // [-]
+  real_t balance_limit = 0.05;     // [-]
+  real_t min_pressure = 0;         // [Pa]: below it I and the balance are not checked; 0: 1 % of the largest target
+  int tangent_window = 5;          // [rows], smoothing of the tangent modulus
   std::string where;
 };
 
 struct TrackSpec {
-  std::string name;               // output file NAME.csv
+  std::string name;  // output file NAME.csv
   std::vector<std::int64_t> ids;
-  std::optional<Vec3> nearest;    // [m]
+  std::optional<Vec3> nearest;  // [m]
   int neighbours = 4;
-  std::string stage;              // pick at the start of this stage; "" the first
+  std::string stage;  // pick at the start of this stage; "" the first
   std::string where;
 };
 
 struct OutputSpec {
-  std::string dir;                  // empty: runs/<case name>
+  std::string dir;                           // empty: runs/<case name>
   std::optional<real_t> series_every;        // [s]
   std::optional<std::int64_t> series_steps;  // [steps]
   std::optional<real_t> vtk_every;           // [s]
@@ -182,16 +182,16 @@ struct OutputSpec {
   bool vtk = true;
   bool vtk_contacts = false;
   bool vtk_binary = false;
-  std::optional<real_t> checkpoint_every;       // wall-clock [s]
-  std::optional<std::int64_t> checkpoint_steps; // [steps]
+  std::optional<real_t> checkpoint_every;        // wall-clock [s]
+  std::optional<std::int64_t> checkpoint_steps;  // [steps]
   int checkpoint_keep = 3;
-  real_t progress_every = 5;        // [s] of wall clock between plain progress lines
+  real_t progress_every = 5;  // [s] of wall clock between plain progress lines
 };
 
 struct CaseConfig {
-  std::string name;               // file stem
-  std::string path;               // as given
-  std::string text;               // the file's text, stored in checkpoints
+  std::string name;  // file stem
+  std::string path;  // as given
+  std::string text;  // the file's text, stored in checkpoints
   std::vector<std::string> overrides;
   std::string title;
   SimulationSpec simulation;

@@ -16,14 +16,22 @@ namespace granum::app {
 
 std::string to_string(EndKind k) {
   switch (k) {
-    case EndKind::time: return "time";
-    case EndKind::steps: return "steps";
-    case EndKind::kinetic_energy_below: return "kinetic_energy_below";
-    case EndKind::wall_force_above: return "wall_force_above";
-    case EndKind::wall_pressure_above: return "wall_pressure_above";
-    case EndKind::wall_displacement: return "wall_displacement";
-    case EndKind::kinetic_energy_per_grain_below: return "kinetic_energy_per_grain_below";
-    case EndKind::poured: return "poured";
+    case EndKind::time:
+      return "time";
+    case EndKind::steps:
+      return "steps";
+    case EndKind::kinetic_energy_below:
+      return "kinetic_energy_below";
+    case EndKind::wall_force_above:
+      return "wall_force_above";
+    case EndKind::wall_pressure_above:
+      return "wall_pressure_above";
+    case EndKind::wall_displacement:
+      return "wall_displacement";
+    case EndKind::kinetic_energy_per_grain_below:
+      return "kinetic_energy_per_grain_below";
+    case EndKind::poured:
+      return "poured";
   }
   return "?";
 }
@@ -60,16 +68,19 @@ std::vector<Segment> split_key(const std::string& key, const std::string& ov) {
       try {
         s.index = std::stoi(part.substr(lb + 1, rb - lb - 1));
       } catch (...) {
-        throw InputError(fmt::format("--set {}: malformed index in '{}'; expected a number from 1, e.g. stage[2]", ov, part));
+        throw InputError(
+            fmt::format("--set {}: malformed index in '{}'; expected a number from 1, e.g. stage[2]", ov, part));
       }
       if (s.index < 1) throw InputError(fmt::format("--set {}: index in '{}' counts from 1", ov, part));
       part = part.substr(0, lb);
     }
-    if (part.empty()) throw InputError(fmt::format("--set {}: empty key segment; expected dotted keys, e.g. simulation.dt=1e-7", ov));
+    if (part.empty())
+      throw InputError(fmt::format("--set {}: empty key segment; expected dotted keys, e.g. simulation.dt=1e-7", ov));
     s.name = part;
     out.push_back(s);
   }
-  if (out.empty()) throw InputError(fmt::format("--set {}: empty key; expected KEY=VALUE, e.g. simulation.dt=1e-7", ov));
+  if (out.empty())
+    throw InputError(fmt::format("--set {}: empty key; expected KEY=VALUE, e.g. simulation.dt=1e-7", ov));
   return out;
 }
 
@@ -109,21 +120,27 @@ void apply_override(toml::table& root, const std::string& ov) {
       toml::table* found = nullptr;
       if (s.index) {
         if (static_cast<std::size_t>(s.index) > a->size())
-          throw InputError(fmt::format("--set {}: {}[{}] does not exist; the case file has {} [[{}]]", ov, s.name, s.index, a->size(), s.name));
+          throw InputError(fmt::format("--set {}: {}[{}] does not exist; the case file has {} [[{}]]", ov, s.name,
+                                       s.index, a->size(), s.name));
         found = a->get(static_cast<std::size_t>(s.index - 1))->as_table();
       } else if (k + 1 < segs.size()) {
         // select an element of an array of tables by its name: material.glass.density
         const std::string& want = segs[k + 1].name;
         for (auto& e : *a)
-          if (auto* et = e.as_table(); et && et->get_as<std::string>("name") && et->get_as<std::string>("name")->get() == want)
+          if (auto* et = e.as_table();
+              et && et->get_as<std::string>("name") && et->get_as<std::string>("name")->get() == want)
             found = et;
         if (!found)
-          throw InputError(fmt::format("--set {}: no [[{}]] has name = \"{}\"; select one by name or by index, e.g. {}[1].KEY", ov,
-                                       s.name, want, s.name));
+          throw InputError(
+              fmt::format("--set {}: no [[{}]] has name = \"{}\"; select one by name or by index, e.g. {}[1].KEY", ov,
+                          s.name, want, s.name));
         ++k;  // the name segment is used up
-        if (k + 1 >= segs.size()) throw InputError(fmt::format("--set {}: missing the key after {}.{}", ov, s.name, want));
+        if (k + 1 >= segs.size())
+          throw InputError(fmt::format("--set {}: missing the key after {}.{}", ov, s.name, want));
       }
-      if (!found) throw InputError(fmt::format("--set {}: {} is an array; select an element, e.g. {}[1].KEY", ov, s.name, s.name));
+      if (!found)
+        throw InputError(
+            fmt::format("--set {}: {} is an array; select an element, e.g. {}[1].KEY", ov, s.name, s.name));
       t = found;
       continue;
     }
@@ -145,7 +162,8 @@ std::vector<const toml::table*> table_array(const toml::table& root, const std::
   if (!n) return out;
   const auto* a = n->as_array();
   if (!a || !a->is_array_of_tables())
-    throw InputError(fmt::format("{}: '{}' must be an array of tables, written [[{}]] (one block per entry)", where(n->source()), name, name));
+    throw InputError(fmt::format("{}: '{}' must be an array of tables, written [[{}]] (one block per entry)",
+                                 where(n->source()), name, name));
   for (const auto& e : *a) out.push_back(e.as_table());
   return out;
 }
@@ -154,8 +172,10 @@ std::string indexed(const std::string& name, std::size_t k) { return fmt::format
 
 void read_simulation(const TableReader& r, SimulationSpec& s) {
   const int which = r.exactly_one({"dt", "dt_rayleigh_fraction"});
-  if (which == 0) s.dt = r.number("dt", Range::positive(), "s");
-  else s.dt_rayleigh_fraction = r.number("dt_rayleigh_fraction", Range::open_closed(0, 1), "-");
+  if (which == 0)
+    s.dt = r.number("dt", Range::positive(), "s");
+  else
+    s.dt_rayleigh_fraction = r.number("dt_rayleigh_fraction", Range::open_closed(0, 1), "-");
   s.where_dt = where(r.node(which == 0 ? "dt" : "dt_rayleigh_fraction")->source());
   if (auto g = r.opt_vec3("gravity", "m/s^2")) s.gravity = *g;
   s.skin = r.number_or("skin", 0, Range::non_negative(), "m");
@@ -170,7 +190,8 @@ void read_domain(const TableReader& r, CaseConfig& c) {
   c.domain.lo = r.vec3("lo", "m");
   c.domain.hi = r.vec3("hi", "m");
   for (int a = 0; a < 3; ++a)
-    if (!(c.domain.hi[a] > c.domain.lo[a])) r.fail("hi", fmt::format("must exceed lo along every axis (axis {} is not)", "xyz"[a]));
+    if (!(c.domain.hi[a] > c.domain.lo[a]))
+      r.fail("hi", fmt::format("must exceed lo along every axis (axis {} is not)", "xyz"[a]));
   if (const toml::node* n = r.node("periodic")) {
     const auto* a = n->as_array();
     const std::string exp = "an array of 3 booleans, e.g. [true, true, false]";
@@ -188,7 +209,8 @@ void read_contact(const TableReader& r, CaseConfig& c) {
   c.law = contact::ContactLawConfig::preset(c.preset);
   if (auto s = r.opt_choice("normal", contact::normal_names())) c.law.normal = contact::parse_normal(*s);
   if (auto s = r.opt_choice("damping", contact::damping_names())) c.law.damping = contact::parse_damping(*s);
-  if (auto s = r.opt_choice("tangential", contact::tangential_names())) c.law.tangential = contact::parse_tangential(*s);
+  if (auto s = r.opt_choice("tangential", contact::tangential_names()))
+    c.law.tangential = contact::parse_tangential(*s);
   if (auto s = r.opt_choice("rolling", contact::rolling_names())) c.law.rolling = contact::parse_rolling(*s);
 }
 
@@ -250,18 +272,22 @@ MotionSpec read_motion(const TableReader& r, bool servo_allowed) {
     if (!t.has("velocities")) t.fail_missing("velocities", "an array of [vx, vy, vz] [m/s], one per time");
     if (!times || times->empty()) t.fail("times", "expected a non-empty array of increasing times [s]");
     if (!vels || vels->size() != times->size())
-      t.fail("velocities", fmt::format("expected an array of {} velocities [vx, vy, vz] [m/s], one per time", times->size()));
+      t.fail("velocities",
+             fmt::format("expected an array of {} velocities [vx, vy, vz] [m/s], one per time", times->size()));
     for (std::size_t k = 0; k < times->size(); ++k) {
       const auto tv = as_real(*times->get(k));
       if (!tv || !std::isfinite(*tv)) t.fail("times", fmt::format("element {} is not a finite number [s]", k + 1));
-      if (k > 0 && !(*tv > m.motion.times.back())) t.fail("times", fmt::format("must increase strictly (element {} does not)", k + 1));
+      if (k > 0 && !(*tv > m.motion.times.back()))
+        t.fail("times", fmt::format("must increase strictly (element {} does not)", k + 1));
       m.motion.times.push_back(*tv);
       const auto* va = vels->get(k)->as_array();
-      if (!va || va->size() != 3) t.fail("velocities", fmt::format("element {} is not an array of 3 numbers [m/s]", k + 1));
+      if (!va || va->size() != 3)
+        t.fail("velocities", fmt::format("element {} is not an array of 3 numbers [m/s]", k + 1));
       Vec3 v;
       for (int a = 0; a < 3; ++a) {
         const auto x = as_real(*va->get(static_cast<std::size_t>(a)));
-        if (!x || !std::isfinite(*x)) t.fail("velocities", fmt::format("element {} is not an array of 3 numbers [m/s]", k + 1));
+        if (!x || !std::isfinite(*x))
+          t.fail("velocities", fmt::format("element {} is not an array of 3 numbers [m/s]", k + 1));
         v[a] = *x;
       }
       m.motion.velocities.push_back(v);
@@ -287,7 +313,8 @@ MotionSpec read_motion(const TableReader& r, bool servo_allowed) {
     m.motion.kind = walls::MotionKind::controlled;
     m.servo = s;
   } else if (which == 3) {
-    if (!r.boolean_or("fixed", true)) r.fail("fixed", "only fixed = true is meaningful; give a velocity to move the wall");
+    if (!r.boolean_or("fixed", true))
+      r.fail("fixed", "only fixed = true is meaningful; give a velocity to move the wall");
   }
   return m;
 }
@@ -300,7 +327,8 @@ Vec3 unit_normal(const TableReader& r, const char* key) {
 }
 
 // An array of finite numbers in `range`; absent: empty.
-std::vector<real_t> number_list(const TableReader& r, std::string_view key, Range range, std::string_view unit, std::size_t min_size = 1) {
+std::vector<real_t> number_list(const TableReader& r, std::string_view key, Range range, std::string_view unit,
+                                std::size_t min_size = 1) {
   std::vector<real_t> out;
   const toml::node* n = r.node(key);
   if (!n) return out;
@@ -309,7 +337,8 @@ std::vector<real_t> number_list(const TableReader& r, std::string_view key, Rang
   if (!a || a->size() < min_size) r.fail(key, "expected " + exp);
   for (std::size_t k = 0; k < a->size(); ++k) {
     const auto v = as_real(*a->get(k));
-    if (!v || !std::isfinite(*v) || !range.contains(*v)) r.fail(key, fmt::format("element {} is not valid; expected {}", k + 1, exp));
+    if (!v || !std::isfinite(*v) || !range.contains(*v))
+      r.fail(key, fmt::format("element {} is not valid; expected {}", k + 1, exp));
     out.push_back(*v);
   }
   return out;
@@ -322,7 +351,8 @@ void require_increasing(const TableReader& r, std::string_view key, const std::v
 }
 
 DistributionSpec read_distribution(const TableReader& r) {
-  auto t = *r.opt_table("diameter_distribution", {"kind", "d_min", "d_max", "sizes", "passing", "fractions", "report_sizes"});
+  auto t = *r.opt_table("diameter_distribution",
+                        {"kind", "d_min", "d_max", "sizes", "passing", "fractions", "report_sizes"});
   DistributionSpec d;
   d.kind = t.choice("kind", {"uniform_number", "uniform_volume", "sieve", "mixture"});
   auto only = [&](std::vector<std::string> keys) {
@@ -343,7 +373,8 @@ DistributionSpec read_distribution(const TableReader& r) {
     d.passing = number_list(t, "passing", Range::closed(0, 1), "-", 2);
     require_increasing(t, "sizes", d.sizes, true);
     require_increasing(t, "passing", d.passing, false);
-    if (d.passing.size() != d.sizes.size()) t.fail("passing", fmt::format("expected {} values, one per size", d.sizes.size()));
+    if (d.passing.size() != d.sizes.size())
+      t.fail("passing", fmt::format("expected {} values, one per size", d.sizes.size()));
     if (d.passing.front() != 0) t.fail("passing", "must start at 0 (nothing passes the smallest sieve)");
     if (d.passing.back() != 1) t.fail("passing", "must end at 1 (everything passes the largest sieve)");
     d.d_min = d.sizes.front();
@@ -370,7 +401,8 @@ DistributionSpec read_distribution(const TableReader& r) {
   d.report_sizes = number_list(t, "report_sizes", Range::positive(), "m");
   require_increasing(t, "report_sizes", d.report_sizes, true);
   if (d.report_sizes.empty()) {
-    if (d.kind == "sieve") d.report_sizes = d.sizes;
+    if (d.kind == "sieve")
+      d.report_sizes = d.sizes;
     else if (d.kind == "mixture") {
       d.report_sizes = d.fr_min;
       d.report_sizes.insert(d.report_sizes.end(), d.fr_max.begin(), d.fr_max.end());
@@ -422,7 +454,8 @@ WallSpec read_wall(const TableReader& r) {
   return w;
 }
 
-const std::vector<std::string> wall_keys{"name", "type", "material", "point", "normal", "axis", "radius", "length", "lo", "hi",
+const std::vector<std::string> wall_keys{"name", "type",     "material",       "point", "normal",
+                                         "axis", "radius",   "length",         "lo",    "hi",
                                          "open", "velocity", "velocity_table", "servo", "fixed"};
 
 void read_size(const TableReader& r, ParticleSourceSpec& s, bool range_allowed) {
@@ -445,9 +478,11 @@ void read_size(const TableReader& r, ParticleSourceSpec& s, bool range_allowed) 
   s.r_max = f * *hi;
 }
 
-const std::vector<std::string> source_keys{"file", "dump", "lattice", "random", "stage", "types", "material", "radius", "diameter",
-                                           "radius_range", "diameter_range", "diameter_distribution", "velocity", "count", "volume", "mass",
-                                           "max_attempts", "batch_every", "overlap_tolerance"};
+const std::vector<std::string> source_keys{"file",         "dump",         "lattice",          "random",
+                                           "stage",        "types",        "material",         "radius",
+                                           "diameter",     "radius_range", "diameter_range",   "diameter_distribution",
+                                           "velocity",     "count",        "volume",           "mass",
+                                           "max_attempts", "batch_every",  "overlap_tolerance"};
 
 ParticleSourceSpec read_source(const toml::table& t, const std::string& path) {
   ParticleSourceSpec s;
@@ -456,16 +491,18 @@ ParticleSourceSpec read_source(const toml::table& t, const std::string& path) {
   for (std::size_t k = 0; k < kinds.size(); ++k)
     if (t.contains(kinds[k])) {
       if (kind >= 0)
-        throw InputError(fmt::format("{}: [{}] has both '{}' and '{}'; a [[particles]] block has exactly one source: {}", where(t.source()),
-                                     path, kinds[static_cast<std::size_t>(kind)], kinds[k], join(kinds)));
+        throw InputError(
+            fmt::format("{}: [{}] has both '{}' and '{}'; a [[particles]] block has exactly one source: {}",
+                        where(t.source()), path, kinds[static_cast<std::size_t>(kind)], kinds[k], join(kinds)));
       kind = static_cast<int>(k);
     }
   if (kind < 0) {
     // an unknown key may be a misspelt source ("lattise"): let the reader say so
     TableReader probe(t, path, source_keys);
-    throw InputError(fmt::format("{}: [{}] needs exactly one particle source: file = \"grains.csv\", dump = \"dump.liggghts\", "
-                                 "lattice = {{ ... }} or random = {{ ... }}",
-                                 where(t.source()), path));
+    throw InputError(
+        fmt::format("{}: [{}] needs exactly one particle source: file = \"grains.csv\", dump = \"dump.liggghts\", "
+                    "lattice = {{ ... }} or random = {{ ... }}",
+                    where(t.source()), path));
   }
   s.kind = static_cast<SourceKind>(kind);
   std::vector<std::string> keys{kinds[static_cast<std::size_t>(kind)], "stage"};
@@ -473,8 +510,9 @@ ParticleSourceSpec read_source(const toml::table& t, const std::string& path) {
   if (s.kind == SourceKind::dump) keys.insert(keys.end(), {"types", "overlap_tolerance"});
   if (s.kind == SourceKind::lattice) keys.insert(keys.end(), {"material", "radius", "diameter", "velocity"});
   if (s.kind == SourceKind::random)
-    keys.insert(keys.end(), {"material", "radius", "diameter", "radius_range", "diameter_range", "diameter_distribution", "velocity", "count",
-                             "volume", "mass", "max_attempts", "batch_every"});
+    keys.insert(keys.end(),
+                {"material", "radius", "diameter", "radius_range", "diameter_range", "diameter_distribution",
+                 "velocity", "count", "volume", "mass", "max_attempts", "batch_every"});
   TableReader r(t, path, keys);
   s.where = r.here();
   s.stage = r.opt_string("stage").value_or("");
@@ -486,7 +524,8 @@ ParticleSourceSpec read_source(const toml::table& t, const std::string& path) {
       s.overlap_tolerance = r.number_or("overlap_tolerance", 1e-6, Range::non_negative(), "-");
       if (s.kind == SourceKind::dump) {
         s.types = r.string_list("types");
-        if (s.types.empty()) r.fail_missing("types", "the material of each dump atom type, e.g. types = [\"glass\"] for type 1");
+        if (s.types.empty())
+          r.fail_missing("types", "the material of each dump atom type, e.g. types = [\"glass\"] for type 1");
       }
       break;
     }
@@ -502,7 +541,8 @@ ParticleSourceSpec read_source(const toml::table& t, const std::string& path) {
       if (!ca || ca->size() != 3) l.fail("counts", "expected [nx, ny, nz], each an integer >= 1");
       for (int a = 0; a < 3; ++a) {
         const auto* i = ca->get(static_cast<std::size_t>(a))->as_integer();
-        if (!i || i->get() < 1 || i->get() > 100000) l.fail("counts", "expected [nx, ny, nz], each an integer in [1, 100000]");
+        if (!i || i->get() < 1 || i->get() > 100000)
+          l.fail("counts", "expected [nx, ny, nz], each an integer in [1, 100000]");
         s.counts[a] = static_cast<int>(i->get());
       }
       if (static_cast<double>(s.counts[0]) * s.counts[1] * s.counts[2] > 5e7)
@@ -511,8 +551,10 @@ ParticleSourceSpec read_source(const toml::table& t, const std::string& path) {
       read_size(r, s, false);
       for (int a = 0; a < 3; ++a)
         if (s.counts[a] > 1 && s.spacing[a] < 2 * s.r_min * (1 - 1e-12))
-          l.fail("spacing", fmt::format("spacing along {} ({:g} m) is less than the grain diameter ({:g} m): the grains would overlap",
-                                        "xyz"[a], s.spacing[a], 2 * s.r_min));
+          l.fail("spacing",
+                 fmt::format(
+                     "spacing along {} ({:g} m) is less than the grain diameter ({:g} m): the grains would overlap",
+                     "xyz"[a], s.spacing[a], 2 * s.r_min));
       if (auto v = r.opt_vec3("velocity", "m/s")) s.velocity = *v;
       break;
     }
@@ -532,12 +574,14 @@ ParticleSourceSpec read_source(const toml::table& t, const std::string& path) {
         s.lo = b.vec3("lo", "m");
         s.hi = b.vec3("hi", "m");
         for (int a = 0; a < 3; ++a)
-          if (!(s.hi[a] > s.lo[a])) b.fail("hi", fmt::format("must exceed lo along every axis (axis {} is not)", "xyz"[a]));
+          if (!(s.hi[a] > s.lo[a]))
+            b.fail("hi", fmt::format("must exceed lo along every axis (axis {} is not)", "xyz"[a]));
       } else {
         if (b.has("hi")) b.fail("hi", "applies to a box region (lo, hi), not to a cylinder");
         auto cy = *b.opt_table("cylinder", {"center", "radius", "z_min", "z_max"});
         const auto c2 = number_list(cy, "center", Range::any(), "m", 2);
-        if (c2.size() != 2) cy.fail(c2.empty() ? "radius" : "center", "expected center = [x, y] [m], the axis of the vertical cylinder");
+        if (c2.size() != 2)
+          cy.fail(c2.empty() ? "radius" : "center", "expected center = [x, y] [m], the axis of the vertical cylinder");
         s.cylinder = true;
         s.pour = true;
         s.cyl_radius = cy.number("radius", Range::positive(), "m");
@@ -551,11 +595,14 @@ ParticleSourceSpec read_source(const toml::table& t, const std::string& path) {
       const real_t d_big = s.pour && !s.dist.kind.empty() ? s.dist.d_max : 2 * s.r_max;
       for (int a = 0; a < 3; ++a)
         if (s.hi[a] - s.lo[a] < d_big)
-          b.fail(region == 0 ? "hi" : "cylinder", fmt::format("the region is narrower along {} ({:g} m) than the largest grain ({:g} m)", "xyz"[a],
-                                                              s.hi[a] - s.lo[a], d_big));
+          b.fail(region == 0 ? "hi" : "cylinder",
+                 fmt::format("the region is narrower along {} ({:g} m) than the largest grain ({:g} m)", "xyz"[a],
+                             s.hi[a] - s.lo[a], d_big));
       const int c = r.exactly_one({"count", "volume", "mass"});
-      if (c == 0) s.count = r.integer("count", 1, 50000000);
-      else if (c == 1) s.volume = r.number("volume", Range::positive(), "m^3");
+      if (c == 0)
+        s.count = r.integer("count", 1, 50000000);
+      else if (c == 1)
+        s.volume = r.number("volume", Range::positive(), "m^3");
       else {
         s.mass = r.number("mass", Range::positive(), "kg");
         s.pour = true;
@@ -565,14 +612,16 @@ ParticleSourceSpec read_source(const toml::table& t, const std::string& path) {
         s.pour = true;
       }
       s.max_attempts = r.opt_integer("max_attempts", 1, INT64_MAX).value_or(0);
-      if (s.pour && s.max_attempts > 1000000) r.fail("max_attempts", "a pour tries at most 1000000 times per grain and batch");
+      if (s.pour && s.max_attempts > 1000000)
+        r.fail("max_attempts", "a pour tries at most 1000000 times per grain and batch");
       if (auto v = r.opt_vec3("velocity", "m/s")) s.velocity = *v;
       if (s.pour && s.dist.kind.empty()) {  // radius, diameter or a range: uniform by number
         s.dist.kind = "uniform_number";
         s.dist.d_min = 2 * s.r_min;
         s.dist.d_max = 2 * s.r_max;
         s.dist.report_sizes = {s.dist.d_min, 0.5 * (s.dist.d_min + s.dist.d_max), s.dist.d_max};
-        s.dist.report_sizes.erase(std::unique(s.dist.report_sizes.begin(), s.dist.report_sizes.end()), s.dist.report_sizes.end());
+        s.dist.report_sizes.erase(std::unique(s.dist.report_sizes.begin(), s.dist.report_sizes.end()),
+                                  s.dist.report_sizes.end());
       }
       if (s.pour) {
         s.r_min = 0.5 * s.dist.d_min;
@@ -590,28 +639,43 @@ StageSpec read_stage(const TableReader& r, const CaseConfig& c) {
   s.name = r.string("name");
   if (s.name.empty()) r.fail("name", "expected a non-empty name");
   s.kind = r.opt_string("kind").value_or("");
-  const std::vector<std::string> ends{"time",           "steps",           "kinetic_energy_below", "wall_force_above", "wall_pressure_above",
-                                      "wall_displacement", "kinetic_energy_per_grain_below"};
+  const std::vector<std::string> ends{"time",
+                                      "steps",
+                                      "kinetic_energy_below",
+                                      "wall_force_above",
+                                      "wall_pressure_above",
+                                      "wall_displacement",
+                                      "kinetic_energy_per_grain_below"};
   const int k = r.at_most_one(ends);
   if (r.has("poured")) {
     const auto* b = r.node("poured")->as_boolean();
-    if (!b || !b->get()) r.fail("poured", "expected poured = true (the stage ends only once every pour has inserted all its grains)");
+    if (!b || !b->get())
+      r.fail("poured", "expected poured = true (the stage ends only once every pour has inserted all its grains)");
     s.poured = true;
   }
   if (k < 0 && !s.poured)
-    throw InputError(fmt::format("{}: stage '{}' has no end condition; give exactly one of: {} (e.g. time = 0.5 for 0.5 s), or poured = true",
-                                 r.here(), s.name, join(ends)));
+    throw InputError(fmt::format(
+        "{}: stage '{}' has no end condition; give exactly one of: {} (e.g. time = 0.5 for 0.5 s), or poured = true",
+        r.here(), s.name, join(ends)));
   s.end = k < 0 ? EndKind::poured : static_cast<EndKind>(k);
   if (s.poured && (s.end == EndKind::time || s.end == EndKind::steps))
-    r.fail("poured", fmt::format("combines only with a condition (e.g. kinetic_energy_per_grain_below), not with {}", to_string(s.end)));
+    r.fail("poured", fmt::format("combines only with a condition (e.g. kinetic_energy_per_grain_below), not with {}",
+                                 to_string(s.end)));
   switch (s.end) {
-    case EndKind::poured: break;
+    case EndKind::poured:
+      break;
     case EndKind::kinetic_energy_per_grain_below:
       s.value = r.number("kinetic_energy_per_grain_below", Range::positive(), "J");
       break;
-    case EndKind::time: s.value = r.number("time", Range::positive(), "s"); break;
-    case EndKind::steps: s.value = static_cast<real_t>(r.integer("steps", 1, INT64_MAX / 2)); break;
-    case EndKind::kinetic_energy_below: s.value = r.number("kinetic_energy_below", Range::positive(), "J"); break;
+    case EndKind::time:
+      s.value = r.number("time", Range::positive(), "s");
+      break;
+    case EndKind::steps:
+      s.value = static_cast<real_t>(r.integer("steps", 1, INT64_MAX / 2));
+      break;
+    case EndKind::kinetic_energy_below:
+      s.value = r.number("kinetic_energy_below", Range::positive(), "J");
+      break;
     case EndKind::wall_force_above: {
       auto t = *r.opt_table("wall_force_above", {"wall", "value", "component"});
       s.wall = t.string("wall");
@@ -635,9 +699,11 @@ StageSpec read_stage(const TableReader& r, const CaseConfig& c) {
   }
   const bool conditional = s.end != EndKind::time && s.end != EndKind::steps;
   for (const char* key : {"min_time", "max_time"})
-    if (!conditional && r.has(key)) r.fail(key, fmt::format("applies only to stages that end on a condition, not on {}", to_string(s.end)));
+    if (!conditional && r.has(key))
+      r.fail(key, fmt::format("applies only to stages that end on a condition, not on {}", to_string(s.end)));
   const bool ke = s.end == EndKind::kinetic_energy_below || s.end == EndKind::kinetic_energy_per_grain_below;
-  if (!ke && r.has("check_every")) r.fail("check_every", "applies only to kinetic_energy_below and kinetic_energy_per_grain_below");
+  if (!ke && r.has("check_every"))
+    r.fail("check_every", "applies only to kinetic_energy_below and kinetic_energy_per_grain_below");
   s.remove_above = r.opt_number("remove_above", Range::any(), "m");
   if (auto by = r.opt_choice("remove_by", {"center", "top"})) {
     if (!s.remove_above) r.fail("remove_by", "applies only together with remove_above");
@@ -662,12 +728,14 @@ StageSpec read_stage(const TableReader& r, const CaseConfig& c) {
       for (const auto& w : c.walls) all.push_back(w.name);
       if (!spec) {
         const std::string near = nearest(wname, all);
-        throw InputError(fmt::format("{}: stage '{}': walls.{}: no [[wall]] is named '{}'{}; walls: {}", where(v.source()), s.name, wname,
-                                     wname, near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near), all.empty() ? "(none)" : join(all)));
+        throw InputError(fmt::format(
+            "{}: stage '{}': walls.{}: no [[wall]] is named '{}'{}; walls: {}", where(v.source()), s.name, wname, wname,
+            near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near), all.empty() ? "(none)" : join(all)));
       }
       const auto* wt = v.as_table();
-      if (!wt) throw InputError(fmt::format("{}: {}.walls.{} = {}: expected a table, e.g. {{ velocity = [0, 0, -0.01] }}", where(v.source()),
-                                            r.path(), wname, show(v)));
+      if (!wt)
+        throw InputError(fmt::format("{}: {}.walls.{} = {}: expected a table, e.g. {{ velocity = [0, 0, -0.01] }}",
+                                     where(v.source()), r.path(), wname, show(v)));
       TableReader wr(*wt, r.path() + ".walls." + wname, {"velocity", "velocity_table", "servo", "fixed"});
       StageWallMotion m;
       m.wall = wname;
@@ -698,15 +766,17 @@ OutputSpec read_output(const TableReader& r) {
 }
 
 // A named thing referred to from `r`'s `key` must exist among `names`.
-void check_ref(const TableReader& r, std::string_view key, const std::string& value, const std::vector<std::string>& names,
-               std::string_view what) {
+void check_ref(const TableReader& r, std::string_view key, const std::string& value,
+               const std::vector<std::string>& names, std::string_view what) {
   if (std::find(names.begin(), names.end(), value) != names.end()) return;
   const std::string near = nearest(value, names);
-  r.fail(key, fmt::format("no {} is named '{}'{}; defined: {}", what, value, near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near),
+  r.fail(key, fmt::format("no {} is named '{}'{}; defined: {}", what, value,
+                          near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near),
                           names.empty() ? "(none)" : join(names)));
 }
 
-CaseConfig parse_tree(toml::table& root, const std::string& text, const std::string& path, const std::vector<std::string>& overrides) {
+CaseConfig parse_tree(toml::table& root, const std::string& text, const std::string& path,
+                      const std::vector<std::string>& overrides) {
   CaseConfig c;
   c.path = path;
   c.text = text;
@@ -715,8 +785,9 @@ CaseConfig parse_tree(toml::table& root, const std::string& text, const std::str
   if (c.name.empty()) c.name = "case";
   for (const auto& ov : overrides) apply_override(root, ov);
 
-  const TableReader top(root, "", {"title", "simulation", "domain", "contact", "material", "material_pair", "wall", "particles", "stage", "output",
-                                   "oedometer", "track"});
+  const TableReader top(root, "",
+                        {"title", "simulation", "domain", "contact", "material", "material_pair", "wall", "particles",
+                         "stage", "output", "oedometer", "track"});
   c.title = top.opt_string("title").value_or("");
   auto section = [&](const char* name, std::vector<std::string> keys, bool required) -> std::optional<TableReader> {
     const toml::node* n = root.get(name);
@@ -724,31 +795,42 @@ CaseConfig parse_tree(toml::table& root, const std::string& text, const std::str
       if (required) throw InputError(fmt::format("{}: missing required section [{}]", path, name));
       return std::nullopt;
     }
-    if (!n->as_table()) throw InputError(fmt::format("{}: '{}' must be a table, written [{}]", where(n->source()), name, name));
+    if (!n->as_table())
+      throw InputError(fmt::format("{}: '{}' must be a table, written [{}]", where(n->source()), name, name));
     return TableReader(*n->as_table(), name, std::move(keys));
   };
 
-  read_simulation(*section("simulation", {"dt", "dt_rayleigh_fraction", "gravity", "skin", "local_damping", "max_overlap", "seed", "threads"}, true),
-                  c.simulation);
+  read_simulation(
+      *section("simulation",
+               {"dt", "dt_rayleigh_fraction", "gravity", "skin", "local_damping", "max_overlap", "seed", "threads"},
+               true),
+      c.simulation);
   if (auto d = section("domain", {"lo", "hi", "periodic"}, false)) read_domain(*d, c);
   read_contact(*section("contact", {"preset", "normal", "damping", "tangential", "rolling"}, true), c);
 
-  const std::vector<std::string> material_keys{"name", "density", "youngs_modulus", "poisson_ratio", "shear_modulus", "restitution", "friction",
-                                               "rolling_friction", "rigid", "k_n", "k_t", "kappa", "eta_roll"};
+  const std::vector<std::string> material_keys{
+      "name",        "density",  "youngs_modulus",   "poisson_ratio", "shear_modulus",
+      "restitution", "friction", "rolling_friction", "rigid",         "k_n",
+      "k_t",         "kappa",    "eta_roll"};
   const auto mats = table_array(root, "material");
-  if (mats.empty()) throw InputError(fmt::format("{}: no [[material]]; a case needs at least one material (name, density, youngs_modulus, "
-                                                 "poisson_ratio, restitution, friction)", path));
+  if (mats.empty())
+    throw InputError(
+        fmt::format("{}: no [[material]]; a case needs at least one material (name, density, youngs_modulus, "
+                    "poisson_ratio, restitution, friction)",
+                    path));
   std::vector<std::string> mat_names;
   for (std::size_t k = 0; k < mats.size(); ++k) {
     TableReader r(*mats[k], indexed("material", k), material_keys);
     c.materials.push_back(read_material(r));
     const std::string& nm = c.materials.back().m.name;
-    if (std::find(mat_names.begin(), mat_names.end(), nm) != mat_names.end()) r.fail("name", "is defined twice; material names must be unique");
+    if (std::find(mat_names.begin(), mat_names.end(), nm) != mat_names.end())
+      r.fail("name", "is defined twice; material names must be unique");
     mat_names.push_back(nm);
   }
   const auto pairs = table_array(root, "material_pair");
   for (std::size_t k = 0; k < pairs.size(); ++k) {
-    TableReader r(*pairs[k], indexed("material_pair", k), {"a", "b", "restitution", "friction", "rolling_friction", "k_n", "k_t"});
+    TableReader r(*pairs[k], indexed("material_pair", k),
+                  {"a", "b", "restitution", "friction", "rolling_friction", "k_n", "k_t"});
     c.pairs.push_back(read_pair(r));
     check_ref(r, "a", c.pairs.back().o.a, mat_names, "[[material]]");
     check_ref(r, "b", c.pairs.back().o.b, mat_names, "[[material]]");
@@ -761,14 +843,16 @@ CaseConfig parse_tree(toml::table& root, const std::string& text, const std::str
     c.walls.push_back(read_wall(r));
     check_ref(r, "material", c.walls.back().material, mat_names, "[[material]]");
     for (const auto& n : wall_names(c.walls.back())) {
-      if (std::find(wall_all.begin(), wall_all.end(), n) != wall_all.end()) r.fail("name", fmt::format("wall name '{}' is used twice", n));
+      if (std::find(wall_all.begin(), wall_all.end(), n) != wall_all.end())
+        r.fail("name", fmt::format("wall name '{}' is used twice", n));
       wall_all.push_back(n);
     }
   }
 
   const WallSpec* oedo_top = nullptr;
-  if (auto o = section("oedometer", {"top", "bottom", "side", "radius", "height", "start", "target_pressure", "load_steps", "drop_threshold",
-                                     "inertial_limit", "balance_limit", "min_pressure", "tangent_window"},
+  if (auto o = section("oedometer",
+                       {"top", "bottom", "side", "radius", "height", "start", "target_pressure", "load_steps",
+                        "drop_threshold", "inertial_limit", "balance_limit", "min_pressure", "tangent_window"},
                        false)) {
     OedometerSpec e;
     e.where = o->here();
@@ -793,7 +877,8 @@ CaseConfig parse_tree(toml::table& root, const std::string& text, const std::str
     if (e.side_wall >= 0) e.side = c.walls[static_cast<std::size_t>(e.side_wall)].name;
     if (e.side_wall >= 0) e.radius = c.walls[static_cast<std::size_t>(e.side_wall)].radius;
     if (auto r = o->opt_number("radius", Range::positive(), "m")) e.radius = *r;
-    if (e.radius == 0) o->fail_missing("radius", "the cell radius R [m] (the plate area is pi R^2), or a side = cylinder wall");
+    if (e.radius == 0)
+      o->fail_missing("radius", "the cell radius R [m] (the plate area is pi R^2), or a side = cylinder wall");
     e.height = o->number_or("height", 0, Range::positive(), "m");
     e.start = o->opt_string("start").value_or("");
     e.target_pressure = o->number_or("target_pressure", 0, Range::positive(), "Pa");
@@ -818,21 +903,24 @@ CaseConfig parse_tree(toml::table& root, const std::string& text, const std::str
 
   const auto stages = table_array(root, "stage");
   if (stages.empty())
-    throw InputError(fmt::format("{}: no [[stage]]; a case needs at least one stage, e.g.\n  [[stage]]\n  name = \"settle\"\n  time = 0.5", path));
+    throw InputError(fmt::format(
+        "{}: no [[stage]]; a case needs at least one stage, e.g.\n  [[stage]]\n  name = \"settle\"\n  time = 0.5",
+        path));
   std::vector<std::string> stage_names;
   for (std::size_t k = 0; k < stages.size(); ++k) {
     TableReader r(*stages[k], indexed("stage", k),
-                  {"name", "kind", "time", "steps", "kinetic_energy_below", "wall_force_above", "wall_pressure_above", "wall_displacement",
-                   "kinetic_energy_per_grain_below", "poured", "min_time", "max_time", "check_every", "gravity", "walls", "remove_above",
-                   "remove_by"});
+                  {"name", "kind", "time", "steps", "kinetic_energy_below", "wall_force_above", "wall_pressure_above",
+                   "wall_displacement", "kinetic_energy_per_grain_below", "poured", "min_time", "max_time",
+                   "check_every", "gravity", "walls", "remove_above", "remove_by"});
     c.stages.push_back(read_stage(r, c));
     StageSpec& s = c.stages.back();
     if (std::find(stage_names.begin(), stage_names.end(), s.name) != stage_names.end())
       r.fail("name", "is used by two stages; stage names must be unique");
     stage_names.push_back(s.name);
     if (!s.wall.empty()) {
-      const char* key = s.end == EndKind::wall_force_above ? "wall_force_above" : s.end == EndKind::wall_pressure_above ? "wall_pressure_above"
-                                                                                                                        : "wall_displacement";
+      const char* key = s.end == EndKind::wall_force_above      ? "wall_force_above"
+                        : s.end == EndKind::wall_pressure_above ? "wall_pressure_above"
+                                                                : "wall_displacement";
       auto t = *r.opt_table(key, {"wall", "value", "component", "area"});
       check_ref(t, "wall", s.wall, wall_all, "wall");
       if (s.end == EndKind::wall_pressure_above) {
@@ -841,17 +929,23 @@ CaseConfig parse_tree(toml::table& root, const std::string& text, const std::str
           const auto names = wall_names(ws);
           if (std::find(names.begin(), names.end(), s.wall) != names.end()) w = &ws;
         }
-        if (w->type == "cylinder") t.fail("wall", "pressure on a cylinder is not measured (its net force is not its pressure); use a plane or disk");
+        if (w->type == "cylinder")
+          t.fail("wall",
+                 "pressure on a cylinder is not measured (its net force is not its pressure); use a plane or disk");
         if (s.area == 0) s.area = oedo_area(s.wall);
         if (s.area == 0 && w->type != "disk")
-          t.fail_missing("area", "the loaded area [m^2] (only a disk, or the top or bottom of the [oedometer], has an area of its own)");
+          t.fail_missing(
+              "area",
+              "the loaded area [m^2] (only a disk, or the top or bottom of the [oedometer], has an area of its own)");
         if (s.area == 0) s.area = pi * w->radius * w->radius;
       }
     }
   }
 
   const auto sources = table_array(root, "particles");
-  if (sources.empty()) throw InputError(fmt::format("{}: no [[particles]]; give at least one source (file, dump, lattice or random)", path));
+  if (sources.empty())
+    throw InputError(
+        fmt::format("{}: no [[particles]]; give at least one source (file, dump, lattice or random)", path));
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
   for (std::size_t k = 0; k < sources.size(); ++k) {
     c.sources.push_back(read_source(*sources[k], indexed("particles", k)));
@@ -866,7 +960,8 @@ CaseConfig parse_tree(toml::table& root, const std::string& text, const std::str
     if (s.material.empty()) continue;
     for (const auto& m : c.materials)
       if (m.m.name == s.material && m.m.rigid)
-        throw InputError(fmt::format("{}: grains of material '{}', which is rigid; a rigid material is for walls only", s.where, s.material));
+        throw InputError(fmt::format("{}: grains of material '{}', which is rigid; a rigid material is for walls only",
+                                     s.where, s.material));
   }
 
   for (auto& s : c.sources)
@@ -883,9 +978,10 @@ CaseConfig parse_tree(toml::table& root, const std::string& text, const std::str
       for (const auto& w : c.walls)
         if (w.name == wall && w.type == "disk") m.servo->area = pi * w.radius * w.radius;
     if (m.servo->area == 0)
-      throw InputError(fmt::format("{}: servo on wall '{}' needs area = A [m^2]: the loaded area (only a disk, or the top or bottom of the "
-                                   "[oedometer], has an area of its own)",
-                                   m.servo->where, wall));
+      throw InputError(fmt::format(
+          "{}: servo on wall '{}' needs area = A [m^2]: the loaded area (only a disk, or the top or bottom of the "
+          "[oedometer], has an area of its own)",
+          m.servo->where, wall));
   };
   for (auto& w : c.walls) resolve_servo(w.motion, w.name);
   for (auto& st : c.stages)
@@ -893,17 +989,20 @@ CaseConfig parse_tree(toml::table& root, const std::string& text, const std::str
 
   if (c.oedometer) {
     OedometerSpec& e = *c.oedometer;
-    const TableReader o(*root.get("oedometer")->as_table(), "oedometer", {"top", "bottom", "side", "radius", "height", "start", "target_pressure",
-                                                                           "load_steps", "drop_threshold", "inertial_limit", "balance_limit",
-                                                                           "min_pressure", "tangent_window"});
-    if (!e.start.empty()) check_ref(o, "start", e.start, stage_names, "[[stage]]");
+    const TableReader o(*root.get("oedometer")->as_table(), "oedometer",
+                        {"top", "bottom", "side", "radius", "height", "start", "target_pressure", "load_steps",
+                         "drop_threshold", "inertial_limit", "balance_limit", "min_pressure", "tangent_window"});
+    if (!e.start.empty())
+      check_ref(o, "start", e.start, stage_names, "[[stage]]");
     else {
       for (const auto& st : c.stages) {
         for (const auto& m : st.walls)
           if (m.wall == e.top && m.motion.motion.kind != walls::MotionKind::fixed && e.start.empty()) e.start = st.name;
       }
       if (e.start.empty())
-        o.fail_missing("start", "the stage whose start is the reference of the compression (u = 0, e0); no stage moves the top wall");
+        o.fail_missing(
+            "start",
+            "the stage whose start is the reference of the compression (u = 0, e0); no stage moves the top wall");
     }
   }
 
@@ -934,11 +1033,13 @@ CaseConfig parse_tree(toml::table& root, const std::string& text, const std::str
     c.tracks.push_back(t);
   }
 
-  if (auto o = section("output", {"dir", "series_every", "series_steps", "vtk", "vtk_every", "vtk_steps", "vtk_contacts", "vtk_binary",
-                                  "checkpoint_every", "checkpoint_steps", "checkpoint_keep", "progress_every"},
+  if (auto o = section("output",
+                       {"dir", "series_every", "series_steps", "vtk", "vtk_every", "vtk_steps", "vtk_contacts",
+                        "vtk_binary", "checkpoint_every", "checkpoint_steps", "checkpoint_keep", "progress_every"},
                        false))
     c.output = read_output(*o);
-  if (c.domain.any_periodic() && !c.has_domain) throw InputError(fmt::format("{}: periodic axes need [domain] lo and hi", path));
+  if (c.domain.any_periodic() && !c.has_domain)
+    throw InputError(fmt::format("{}: periodic axes need [domain] lo and hi", path));
   return c;
 }
 
@@ -962,7 +1063,8 @@ CaseConfig parse_case(const std::string& text, const std::string& path, const st
     if (msg.find("utf-8") != std::string::npos || msg.find("UTF-8") != std::string::npos)
       msg += " (the case file must be UTF-8 text; re-save it as UTF-8)";
     // toml++ names the byte it stopped at; a truncated file usually stops at the end
-    throw InputError(fmt::format("{}:{}:{}: the case file is not valid TOML: {}", path, s.begin.line, s.begin.column, msg));
+    throw InputError(
+        fmt::format("{}:{}:{}: the case file is not valid TOML: {}", path, s.begin.line, s.begin.column, msg));
   }
   try {
     return parse_tree(root, text, path, overrides);
@@ -973,7 +1075,8 @@ CaseConfig parse_case(const std::string& text, const std::string& path, const st
 
 CaseConfig load_case(const std::string& path, const std::vector<std::string>& overrides) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(fmt::format("{}: is a folder; expected a case file (.toml)", path));
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(fmt::format("{}: is a folder; expected a case file (.toml)", path));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(fmt::format("{}: cannot open the case file (does it exist? is it readable?)", path));
   std::ostringstream ss;

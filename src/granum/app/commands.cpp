@@ -1,11 +1,11 @@
 #include "granum/app/commands.hpp"
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -62,27 +62,35 @@ fs::path out_dir(const RunArgs& a, const CaseConfig& c) {
 int finish(Runner& r, const fs::path& out) {
   const RunOutcome res = r.run();
   if (res == RunOutcome::interrupted) {
-    std::fprintf(stderr, "granum: interrupted; checkpoint %s\n  continue with: granum restart %s\n", r.last_checkpoint().c_str(),
-                 r.last_checkpoint().c_str());
+    std::fprintf(stderr, "granum: interrupted; checkpoint %s\n  continue with: granum restart %s\n",
+                 r.last_checkpoint().c_str(), r.last_checkpoint().c_str());
     return exit_interrupted;
   }
   const auto& sim = r.sim();
-  std::fprintf(stderr, "granum: done: %zu grains, t = %.6g s, %lld steps; results in %s\n", sim.particles().n_owned(), sim.time(),
-               static_cast<long long>(sim.step_count()), out.string().c_str());
+  std::fprintf(stderr, "granum: done: %zu grains, t = %.6g s, %lld steps; results in %s\n", sim.particles().n_owned(),
+               sim.time(), static_cast<long long>(sim.step_count()), out.string().c_str());
   return exit_ok;
 }
 
 std::string describe_end(const StageSpec& s) {
   switch (s.end) {
-    case EndKind::time: return fmt::format("after {:g} s", s.value);
-    case EndKind::steps: return fmt::format("after {:g} steps", s.value);
-    case EndKind::kinetic_energy_below: return fmt::format("when the kinetic energy is below {:g} J", s.value);
-    case EndKind::wall_force_above: return fmt::format("when the force ({}) on {} exceeds {:g} N", s.component, s.wall, s.value);
-    case EndKind::wall_pressure_above: return fmt::format("when the pressure on {} exceeds {:g} Pa", s.wall, s.value);
-    case EndKind::wall_displacement: return fmt::format("when {} has moved {:g} m", s.wall, s.value);
+    case EndKind::time:
+      return fmt::format("after {:g} s", s.value);
+    case EndKind::steps:
+      return fmt::format("after {:g} steps", s.value);
+    case EndKind::kinetic_energy_below:
+      return fmt::format("when the kinetic energy is below {:g} J", s.value);
+    case EndKind::wall_force_above:
+      return fmt::format("when the force ({}) on {} exceeds {:g} N", s.component, s.wall, s.value);
+    case EndKind::wall_pressure_above:
+      return fmt::format("when the pressure on {} exceeds {:g} Pa", s.wall, s.value);
+    case EndKind::wall_displacement:
+      return fmt::format("when {} has moved {:g} m", s.wall, s.value);
     case EndKind::kinetic_energy_per_grain_below:
-      return fmt::format("when the kinetic energy per grain is below {:g} J{}", s.value, s.poured ? " and all grains are poured" : "");
-    case EndKind::poured: return "when all grains are poured";
+      return fmt::format("when the kinetic energy per grain is below {:g} J{}", s.value,
+                         s.poured ? " and all grains are poured" : "");
+    case EndKind::poured:
+      return "when all grains are poured";
   }
   return {};
 }
@@ -127,15 +135,21 @@ int cmd_check(const RunArgs& a) {
     for (std::size_t k = 0; k < c.stages.size(); ++k) {
       const StageSpec& s = c.stages[k];
       double n = -1;
-      if (s.end == EndKind::time) n = std::ceil(s.value / b.dt - 0.5);
-      else if (s.end == EndKind::steps) n = s.value;
-      else if (s.max_time) n = std::ceil(*s.max_time / b.dt - 0.5);
-      if (n < 0) open_ended = true;
-      else steps += n;
+      if (s.end == EndKind::time)
+        n = std::ceil(s.value / b.dt - 0.5);
+      else if (s.end == EndKind::steps)
+        n = s.value;
+      else if (s.max_time)
+        n = std::ceil(*s.max_time / b.dt - 0.5);
+      if (n < 0)
+        open_ended = true;
+      else
+        steps += n;
       const bool bounded = s.end != EndKind::time && s.end != EndKind::steps;
-      std::printf("stage %zu:         %s%s ends %s; %s\n", k + 1, s.name.c_str(), s.kind.empty() ? "" : (" [" + s.kind + "]").c_str(),
-                  describe_end(s).c_str(),
-                  n < 0 ? "steps unknown (no max_time)" : fmt::format("{}{:.0f} steps", bounded ? "at most " : "", n).c_str());
+      std::printf(
+          "stage %zu:         %s%s ends %s; %s\n", k + 1, s.name.c_str(),
+          s.kind.empty() ? "" : (" [" + s.kind + "]").c_str(), describe_end(s).c_str(),
+          n < 0 ? "steps unknown (no max_time)" : fmt::format("{}{:.0f} steps", bounded ? "at most " : "", n).c_str());
     }
     for (const auto& w : b.warnings) std::printf("warning:         %s\n", w.c_str());
     // a few trial steps measure the speed (and catch an immediate blow-up)
@@ -153,8 +167,8 @@ int cmd_check(const RunArgs& a) {
     }
     std::printf("estimated steps: %s%.0f\n", open_ended ? "at least " : "", steps);
     if (rate > 0)
-      std::printf("estimated time:  %s%s at %.3g steps/s (%d threads; measured on the first grains)\n", open_ended ? "at least " : "",
-                  format_duration(steps / rate).c_str(), rate, omp_get_max_threads());
+      std::printf("estimated time:  %s%s at %.3g steps/s (%d threads; measured on the first grains)\n",
+                  open_ended ? "at least " : "", format_duration(steps / rate).c_str(), rate, omp_get_max_threads());
     std::printf("ok\n");
     return exit_ok;
   });
@@ -167,7 +181,9 @@ std::string find_checkpoint(const std::string& path) {
   fs::path best;
   for (const auto& e : fs::directory_iterator(p)) {
     const std::string n = e.path().filename().string();
-    if (n.rfind("step_", 0) == 0 && e.path().extension() == ".ckpt" && (best.empty() || e.path().filename() > best.filename())) best = e.path();
+    if (n.rfind("step_", 0) == 0 && e.path().extension() == ".ckpt" &&
+        (best.empty() || e.path().filename() > best.filename()))
+      best = e.path();
   }
   if (best.empty() && fs::exists(p / "final.ckpt")) best = p / "final.ckpt";
   if (best.empty()) throw InputError(fmt::format("{}: no checkpoint (step_*.ckpt or final.ckpt) in this folder", path));
@@ -202,7 +218,8 @@ int cmd_restart(const RunArgs& a) {
 int cmd_plot(const std::string& run_dir) {
   return guarded([&] {
     if (!fs::exists(fs::path(run_dir) / "series.csv"))
-      throw InputError(fmt::format("{}: not a run folder (no series.csv); give the folder `granum run` wrote", run_dir));
+      throw InputError(
+          fmt::format("{}: not a run folder (no series.csv); give the folder `granum run` wrote", run_dir));
     std::vector<fs::path> candidates;
     if (const char* env = std::getenv("GRANUM_PLOT_SCRIPT")) candidates.emplace_back(env);
     std::error_code ec;
@@ -210,13 +227,18 @@ int cmd_plot(const std::string& run_dir) {
     if (!ec) {
       fs::path d = exe.parent_path();
       candidates.push_back(d / ".." / "share" / "granum" / "granum_plot.py");
-      for (int k = 0; k < 5 && !d.empty(); ++k, d = d.parent_path()) candidates.push_back(d / "scripts" / "granum_plot.py");
+      for (int k = 0; k < 5 && !d.empty(); ++k, d = d.parent_path())
+        candidates.push_back(d / "scripts" / "granum_plot.py");
     }
     candidates.push_back(fs::path(GRANUM_SOURCE_DIR) / "scripts" / "granum_plot.py");
     fs::path script;
     for (const auto& c : candidates)
-      if (fs::is_regular_file(c)) { script = c; break; }
-    if (script.empty()) throw std::runtime_error("cannot find scripts/granum_plot.py (set GRANUM_PLOT_SCRIPT to its path)");
+      if (fs::is_regular_file(c)) {
+        script = c;
+        break;
+      }
+    if (script.empty())
+      throw std::runtime_error("cannot find scripts/granum_plot.py (set GRANUM_PLOT_SCRIPT to its path)");
     std::fflush(nullptr);
     const pid_t pid = ::fork();
     if (pid < 0) throw std::runtime_error("cannot start /usr/bin/python3");

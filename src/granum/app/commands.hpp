@@ -13,11 +13,11 @@ namespace granum::app {
 enum ExitCode : int { exit_ok = 0, exit_runtime = 1, exit_input = 2, exit_blow_up = 3, exit_interrupted = 4 };
 
 struct RunArgs {
-  std::string case_path;            // run, check; the checkpoint for restart
-  std::string out;                  // empty: [output] dir, else runs/<case name>
-  int threads = 0;                  // 0: [simulation] threads, else OpenMP's default
+  std::string case_path;  // run, check; the checkpoint for restart
+  std::string out;        // empty: [output] dir, else runs/<case name>
+  int threads = 0;        // 0: [simulation] threads, else OpenMP's default
   std::optional<std::uint64_t> seed;
-  std::vector<std::string> sets;    // --set KEY=VALUE
+  std::vector<std::string> sets;  // --set KEY=VALUE
   bool quiet = false;
   std::string command_line;
 };

@@ -7,7 +7,8 @@
 
 namespace granum::app {
 
-CsvLog::CsvLog(std::filesystem::path path, std::string header) : path_(std::move(path)), text_(std::move(header) + "\n") {}
+CsvLog::CsvLog(std::filesystem::path path, std::string header)
+    : path_(std::move(path)), text_(std::move(header) + "\n") {}
 
 void CsvLog::add_row(const std::string& line) {
   text_ += line;
@@ -28,7 +29,10 @@ void CsvLog::adopt(const std::filesystem::path& earlier, std::int64_t step) {
   std::string line;
   bool header = true;
   while (std::getline(in, line)) {
-    if (header) { header = false; continue; }  // ours is the same
+    if (header) {
+      header = false;
+      continue;
+    }  // ours is the same
     const auto c1 = line.find(',');
     const auto c2 = c1 == std::string::npos ? c1 : line.find(',', c1 + 1);
     if (c2 == std::string::npos) continue;

@@ -13,19 +13,43 @@ namespace granum::app {
 
 class JsonWriter {
  public:
-  JsonWriter& begin_object(std::string_view key = {}) { open(key, '{'); return *this; }
-  JsonWriter& end_object() { close('}'); return *this; }
-  JsonWriter& begin_array(std::string_view key = {}) { open(key, '['); return *this; }
-  JsonWriter& end_array() { close(']'); return *this; }
+  JsonWriter& begin_object(std::string_view key = {}) {
+    open(key, '{');
+    return *this;
+  }
+  JsonWriter& end_object() {
+    close('}');
+    return *this;
+  }
+  JsonWriter& begin_array(std::string_view key = {}) {
+    open(key, '[');
+    return *this;
+  }
+  JsonWriter& end_array() {
+    close(']');
+    return *this;
+  }
   JsonWriter& value(std::string_view key, double v) {
     item(key);
     s_ += num(v);
     return *this;
   }
-  JsonWriter& value(std::string_view key, std::int64_t v) { item(key); s_ += std::to_string(v); return *this; }
+  JsonWriter& value(std::string_view key, std::int64_t v) {
+    item(key);
+    s_ += std::to_string(v);
+    return *this;
+  }
   JsonWriter& value(std::string_view key, int v) { return value(key, static_cast<std::int64_t>(v)); }
-  JsonWriter& value(std::string_view key, bool v) { item(key); s_ += v ? "true" : "false"; return *this; }
-  JsonWriter& value(std::string_view key, std::string_view v) { item(key); s_ += quote(v); return *this; }
+  JsonWriter& value(std::string_view key, bool v) {
+    item(key);
+    s_ += v ? "true" : "false";
+    return *this;
+  }
+  JsonWriter& value(std::string_view key, std::string_view v) {
+    item(key);
+    s_ += quote(v);
+    return *this;
+  }
   JsonWriter& value(std::string_view key, const char* v) { return value(key, std::string_view(v)); }
   JsonWriter& value(std::string_view key, const std::string& v) { return value(key, std::string_view(v)); }
   JsonWriter& vec(std::string_view key, double x, double y, double z) {
@@ -39,11 +63,17 @@ class JsonWriter {
   static std::string quote(std::string_view v) {
     std::string o = "\"";
     for (unsigned char c : v) {
-      if (c == '"' || c == '\\') { o += '\\'; o += static_cast<char>(c); }
-      else if (c == '\n') o += "\\n";
-      else if (c == '\t') o += "\\t";
-      else if (c < 0x20) o += fmt::format("\\u{:04x}", c);
-      else o += static_cast<char>(c);
+      if (c == '"' || c == '\\') {
+        o += '\\';
+        o += static_cast<char>(c);
+      } else if (c == '\n')
+        o += "\\n";
+      else if (c == '\t')
+        o += "\\t";
+      else if (c < 0x20)
+        o += fmt::format("\\u{:04x}", c);
+      else
+        o += static_cast<char>(c);
     }
     return o + "\"";
   }
@@ -53,7 +83,10 @@ class JsonWriter {
     if (!first_.empty()) {
       if (!first_.back()) s_ += ",";
       first_.back() = false;
-      { s_ += '\n'; s_.append(2 * first_.size(), ' '); }
+      {
+        s_ += '\n';
+        s_.append(2 * first_.size(), ' ');
+      }
     }
     if (!key.empty()) s_ += quote(key) + ": ";
   }
@@ -65,7 +98,10 @@ class JsonWriter {
   void close(char c) {
     const bool empty = first_.back();
     first_.pop_back();
-    if (!empty) { s_ += '\n'; s_.append(2 * first_.size(), ' '); }
+    if (!empty) {
+      s_ += '\n';
+      s_.append(2 * first_.size(), ' ');
+    }
     s_ += c;
   }
   std::string s_;

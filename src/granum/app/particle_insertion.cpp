@@ -11,7 +11,8 @@ namespace granum::app {
 
 std::vector<state::ParticleInit> lattice_particles(const ParticleSourceSpec& s, int material) {
   std::vector<state::ParticleInit> out;
-  out.reserve(static_cast<std::size_t>(s.counts[0]) * static_cast<std::size_t>(s.counts[1]) * static_cast<std::size_t>(s.counts[2]));
+  out.reserve(static_cast<std::size_t>(s.counts[0]) * static_cast<std::size_t>(s.counts[1]) *
+              static_cast<std::size_t>(s.counts[2]));
   for (int k = 0; k < s.counts[2]; ++k)
     for (int j = 0; j < s.counts[1]; ++j)
       for (int i = 0; i < s.counts[0]; ++i) {
@@ -84,8 +85,8 @@ class OverlapGrid {
 
 }  // namespace
 
-InsertionResult random_particles(const ParticleSourceSpec& s, int material, const sim::Simulation& sim, std::uint64_t seed,
-                                 std::uint64_t stream) {
+InsertionResult random_particles(const ParticleSourceSpec& s, int material, const sim::Simulation& sim,
+                                 std::uint64_t seed, std::uint64_t stream) {
   InsertionResult res;
   const auto& p = sim.particles();
   real_t r_big = s.r_max;
@@ -110,7 +111,10 @@ InsertionResult random_particles(const ParticleSourceSpec& s, int material, cons
     bool blocked = false;
     for (const auto& w : sim.walls()) {
       Vec3 n;
-      if (w.gap(x, r, n) < 0) { blocked = true; break; }
+      if (w.gap(x, r, n) < 0) {
+        blocked = true;
+        break;
+      }
     }
     if (blocked || grid.overlaps(x, r)) continue;
     grid.add(x, r);

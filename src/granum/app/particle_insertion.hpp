@@ -27,8 +27,8 @@ struct InsertionResult {
 };
 
 // `stream` distinguishes sources; the existing grains and walls of `sim` are avoided.
-InsertionResult random_particles(const ParticleSourceSpec& s, int material, const sim::Simulation& sim, std::uint64_t seed,
-                                 std::uint64_t stream);
+InsertionResult random_particles(const ParticleSourceSpec& s, int material, const sim::Simulation& sim,
+                                 std::uint64_t seed, std::uint64_t stream);
 
 // A pour source (ParticleSourceSpec::pour): its size distribution, the diameters drawn up front
 // (to the volume or mass, or the count) from the stream of the source, and the Pour that places

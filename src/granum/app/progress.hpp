@@ -8,12 +8,12 @@ namespace granum::app {
 
 struct ProgressInfo {
   std::string stage;
-  double fraction = -1;       // of the stage, in [0, 1]; < 0 unknown
-  double time = 0;            // simulated [s]
+  double fraction = -1;  // of the stage, in [0, 1]; < 0 unknown
+  double time = 0;       // simulated [s]
   long long step = 0;
   double steps_per_second = 0;
-  double eta_seconds = -1;    // < 0 unknown
-  std::string quantity;       // e.g. "F_n(lid) = 12.3 N / 100 N"
+  double eta_seconds = -1;  // < 0 unknown
+  std::string quantity;     // e.g. "F_n(lid) = 12.3 N / 100 N"
 };
 
 class Progress {

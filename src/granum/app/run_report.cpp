@@ -12,17 +12,19 @@
 namespace granum::app {
 
 std::string series_header(const sim::Simulation& sim) {
-  std::string h = "time [s],step [-],kinetic_energy [J],rotational_energy [J],contacts [-],coordination [-],max_overlap [-]";
+  std::string h =
+      "time [s],step [-],kinetic_energy [J],rotational_energy [J],contacts [-],coordination [-],max_overlap [-]";
   for (const auto& w : sim.walls())
-    for (const char* q : {"fx [N]", "fy [N]", "fz [N]", "x [m]", "y [m]", "z [m]"}) h += fmt::format(",wall.{}.{}", w.name, q);
+    for (const char* q : {"fx [N]", "fy [N]", "fz [N]", "x [m]", "y [m]", "z [m]"})
+      h += fmt::format(",wall.{}.{}", w.name, q);
   return h;
 }
 
 std::string oedometer_header() {
   std::string h;
-  for (const char* q : {"p_top [Pa]", "p_bottom [Pa]", "sigma_r [Pa]", "k0 [-]", "f_side_z [N]", "weight [N]", "height [m]", "displacement [m]",
-                        "strain [-]", "void_ratio [-]", "void_ratio_eq2 [-]", "porosity [-]", "inertial_number [-]", "balance [-]", "grains [-]",
-                        "grain_volume [m^3]"})
+  for (const char* q : {"p_top [Pa]", "p_bottom [Pa]", "sigma_r [Pa]", "k0 [-]", "f_side_z [N]", "weight [N]",
+                        "height [m]", "displacement [m]", "strain [-]", "void_ratio [-]", "void_ratio_eq2 [-]",
+                        "porosity [-]", "inertial_number [-]", "balance [-]", "grains [-]", "grain_volume [m^3]"})
     h += fmt::format(",oedo.{}", q);
   return h;
 }
@@ -32,8 +34,12 @@ namespace {
 void motion_json(JsonWriter& j, const MotionSpec& m) {
   j.begin_object("motion");
   switch (m.motion.kind) {
-    case walls::MotionKind::fixed: j.value("kind", "fixed"); break;
-    case walls::MotionKind::constant: j.value("kind", "constant").vec("velocity", m.motion.velocity.x, m.motion.velocity.y, m.motion.velocity.z); break;
+    case walls::MotionKind::fixed:
+      j.value("kind", "fixed");
+      break;
+    case walls::MotionKind::constant:
+      j.value("kind", "constant").vec("velocity", m.motion.velocity.x, m.motion.velocity.y, m.motion.velocity.z);
+      break;
     case walls::MotionKind::table:
       j.value("kind", "table").begin_array("times");
       for (double t : m.motion.times) j.value({}, t);
@@ -63,9 +69,14 @@ void write_case_json(JsonWriter& j, const CaseConfig& c) {
   if (s.dt) j.value("dt", *s.dt);
   if (s.dt_rayleigh_fraction) j.value("dt_rayleigh_fraction", *s.dt_rayleigh_fraction);
   j.vec("gravity", s.gravity.x, s.gravity.y, s.gravity.z).value("skin", s.skin).value("local_damping", s.local_damping);
-  j.value("max_overlap", s.max_overlap).value("seed", static_cast<std::int64_t>(s.seed)).value("threads", s.threads).end_object();
+  j.value("max_overlap", s.max_overlap)
+      .value("seed", static_cast<std::int64_t>(s.seed))
+      .value("threads", s.threads)
+      .end_object();
   if (c.has_domain) {
-    j.begin_object("domain").vec("lo", c.domain.lo.x, c.domain.lo.y, c.domain.lo.z).vec("hi", c.domain.hi.x, c.domain.hi.y, c.domain.hi.z);
+    j.begin_object("domain")
+        .vec("lo", c.domain.lo.x, c.domain.lo.y, c.domain.lo.z)
+        .vec("hi", c.domain.hi.x, c.domain.hi.y, c.domain.hi.z);
     j.begin_array("periodic");
     for (bool p : c.domain.periodic) j.value({}, p);
     j.end_array().end_object();
@@ -76,9 +87,21 @@ void write_case_json(JsonWriter& j, const CaseConfig& c) {
   j.begin_array("material");
   for (const auto& ms : c.materials) {
     const auto& m = ms.m;
-    j.begin_object().value("name", m.name).value("density", m.density).value("youngs_modulus", m.E).value("poisson_ratio", m.nu);
-    j.value("shear_modulus", m.shear_modulus()).value("restitution", m.e_n).value("friction", m.mu).value("rolling_friction", m.mu_roll);
-    j.value("rigid", m.rigid).value("k_n", m.k_n).value("k_t", m.k_t).value("kappa", m.kappa).value("eta_roll", m.eta_roll).end_object();
+    j.begin_object()
+        .value("name", m.name)
+        .value("density", m.density)
+        .value("youngs_modulus", m.E)
+        .value("poisson_ratio", m.nu);
+    j.value("shear_modulus", m.shear_modulus())
+        .value("restitution", m.e_n)
+        .value("friction", m.mu)
+        .value("rolling_friction", m.mu_roll);
+    j.value("rigid", m.rigid)
+        .value("k_n", m.k_n)
+        .value("k_t", m.k_t)
+        .value("kappa", m.kappa)
+        .value("eta_roll", m.eta_roll)
+        .end_object();
   }
   j.end_array().begin_array("material_pair");
   for (const auto& p : c.pairs) {
@@ -98,7 +121,8 @@ void write_case_json(JsonWriter& j, const CaseConfig& c) {
       for (const auto& f : w.open) j.value({}, f);
       j.end_array();
     } else {
-      j.vec("point", w.point.x, w.point.y, w.point.z).vec(w.type == "cylinder" ? "axis" : "normal", w.normal.x, w.normal.y, w.normal.z);
+      j.vec("point", w.point.x, w.point.y, w.point.z)
+          .vec(w.type == "cylinder" ? "axis" : "normal", w.normal.x, w.normal.y, w.normal.z);
       if (w.type != "plane") j.value("radius", w.radius);
       if (w.type == "cylinder") j.value("length", w.length);
     }
@@ -112,8 +136,10 @@ void write_case_json(JsonWriter& j, const CaseConfig& c) {
     if (!p.path.empty()) j.value("path", p.path);
     if (!p.material.empty()) j.value("material", p.material);
     if (p.kind == SourceKind::lattice)
-      j.vec("origin", p.origin.x, p.origin.y, p.origin.z).vec("spacing", p.spacing.x, p.spacing.y, p.spacing.z)
-          .vec("counts", p.counts[0], p.counts[1], p.counts[2]).value("radius", p.r_min);
+      j.vec("origin", p.origin.x, p.origin.y, p.origin.z)
+          .vec("spacing", p.spacing.x, p.spacing.y, p.spacing.z)
+          .vec("counts", p.counts[0], p.counts[1], p.counts[2])
+          .value("radius", p.r_min);
     if (p.kind == SourceKind::random) {
       if (p.cylinder) {
         j.begin_object("cylinder").vec("center", p.cyl_center.x, p.cyl_center.y, 0).value("radius", p.cyl_radius);
@@ -122,8 +148,10 @@ void write_case_json(JsonWriter& j, const CaseConfig& c) {
         j.vec("lo", p.lo.x, p.lo.y, p.lo.z).vec("hi", p.hi.x, p.hi.y, p.hi.z);
       }
       j.vec("radius_range", p.r_min, p.r_max, 0);
-      if (p.count) j.value("count", p.count);
-      else j.value("volume", p.volume);
+      if (p.count)
+        j.value("count", p.count);
+      else
+        j.value("volume", p.volume);
       if (p.mass > 0) j.value("mass", p.mass);
       j.value("pour", p.pour);
       if (p.pour) {
@@ -139,7 +167,11 @@ void write_case_json(JsonWriter& j, const CaseConfig& c) {
         if (p.dist.kind == "mixture") {
           j.begin_array("fractions");
           for (std::size_t k = 0; k < p.dist.fr_min.size(); ++k)
-            j.begin_object().value("d_min", p.dist.fr_min[k]).value("d_max", p.dist.fr_max[k]).value("mass_share", p.dist.fr_share[k]).end_object();
+            j.begin_object()
+                .value("d_min", p.dist.fr_min[k])
+                .value("d_max", p.dist.fr_max[k])
+                .value("mass_share", p.dist.fr_share[k])
+                .end_object();
           j.end_array();
         }
         j.end_object();
@@ -170,27 +202,42 @@ void write_case_json(JsonWriter& j, const CaseConfig& c) {
   j.end_array();
   const OutputSpec& o = c.output;
   j.begin_object("output").value("dir", o.dir);
-  if (o.series_every) j.value("series_every", *o.series_every);
-  else j.value("series_steps", o.series_steps.value_or(100));
+  if (o.series_every)
+    j.value("series_every", *o.series_every);
+  else
+    j.value("series_steps", o.series_steps.value_or(100));
   j.value("vtk", o.vtk);
-  if (o.vtk_every) j.value("vtk_every", *o.vtk_every);
-  else j.value("vtk_steps", o.vtk_steps.value_or(5000));
+  if (o.vtk_every)
+    j.value("vtk_every", *o.vtk_every);
+  else
+    j.value("vtk_steps", o.vtk_steps.value_or(5000));
   j.value("vtk_contacts", o.vtk_contacts).value("vtk_binary", o.vtk_binary);
   if (o.checkpoint_every) j.value("checkpoint_every", *o.checkpoint_every);
   if (o.checkpoint_steps) j.value("checkpoint_steps", *o.checkpoint_steps);
   j.value("checkpoint_keep", o.checkpoint_keep).end_object();
   if (c.oedometer) {
     const OedometerSpec& e = *c.oedometer;
-    j.begin_object("oedometer").value("top", e.top).value("bottom", e.bottom).value("side", e.side).value("radius", e.radius);
-    j.value("height", e.height).value("start", e.start).value("target_pressure", e.target_pressure).begin_array("load_steps");
+    j.begin_object("oedometer")
+        .value("top", e.top)
+        .value("bottom", e.bottom)
+        .value("side", e.side)
+        .value("radius", e.radius);
+    j.value("height", e.height)
+        .value("start", e.start)
+        .value("target_pressure", e.target_pressure)
+        .begin_array("load_steps");
     for (double v : e.load_steps) j.value({}, v);
-    j.end_array().value("drop_threshold", e.drop_threshold).value("inertial_limit", e.inertial_limit).value("balance_limit", e.balance_limit);
+    j.end_array()
+        .value("drop_threshold", e.drop_threshold)
+        .value("inertial_limit", e.inertial_limit)
+        .value("balance_limit", e.balance_limit);
     j.value("min_pressure", e.min_pressure).value("tangent_window", e.tangent_window).end_object();
   }
   j.begin_array("track");
   for (const auto& t : c.tracks) {
     j.begin_object().value("name", t.name).value("stage", t.stage);
-    if (t.nearest) j.vec("nearest", t.nearest->x, t.nearest->y, t.nearest->z).value("neighbours", t.neighbours);
+    if (t.nearest)
+      j.vec("nearest", t.nearest->x, t.nearest->y, t.nearest->z).value("neighbours", t.neighbours);
     else {
       j.begin_array("ids");
       for (auto id : t.ids) j.value({}, id);
@@ -219,14 +266,24 @@ void pours_json(JsonWriter& j, const CaseConfig& c, const RunnerState& st) {
     const auto passing = generate::realised_passing(drawn, s.dist.report_sizes);
     j.begin_object().value("particles_block", static_cast<std::int64_t>(p.source + 1)).value("kind", s.dist.kind);
     j.begin_object("requested");
-    if (s.count > 0) j.value("count", s.count);
-    else j.value("volume", s.volume).value("mass", s.volume * density);
+    if (s.count > 0)
+      j.value("count", s.count);
+    else
+      j.value("volume", s.volume).value("mass", s.volume * density);
     j.value("expected_count", s.count > 0 ? static_cast<double>(s.count) : s.volume / (pi / 6 * dist.mean_d3()));
-    j.end_object().begin_object("realised").value("count", static_cast<std::int64_t>(drawn.size())).value("volume", v).value("mass", v * density);
+    j.end_object()
+        .begin_object("realised")
+        .value("count", static_cast<std::int64_t>(drawn.size()))
+        .value("volume", v)
+        .value("mass", v * density);
     j.value("inserted", p.inserted).value("remaining", static_cast<std::int64_t>(p.remaining.size())).end_object();
     j.begin_array("passing");
     for (std::size_t k = 0; k < passing.size(); ++k)
-      j.begin_object().value("size", s.dist.report_sizes[k]).value("requested", dist.passing_mass(s.dist.report_sizes[k])).value("realised", passing[k]).end_object();
+      j.begin_object()
+          .value("size", s.dist.report_sizes[k])
+          .value("requested", dist.passing_mass(s.dist.report_sizes[k]))
+          .value("realised", passing[k])
+          .end_object();
     j.end_array().end_object();
   }
   j.end_array();
@@ -241,12 +298,22 @@ void oedometer_json(JsonWriter& j, const CaseConfig& c, const RunnerState& st, c
     return;
   }
   const double area = pi * e.radius * e.radius;
-  j.value("area", area).value("start_stage", e.start).value("t_start", r.t0).value("grains", r.grains).value("grain_volume", r.grain_volume);
-  j.value("grain_mass", r.grain_mass).value("plate_gap_start", r.h0).value("height_reference", r.h_ref).value("height_occupied", r.h_occupied);
+  j.value("area", area)
+      .value("start_stage", e.start)
+      .value("t_start", r.t0)
+      .value("grains", r.grains)
+      .value("grain_volume", r.grain_volume);
+  j.value("grain_mass", r.grain_mass)
+      .value("plate_gap_start", r.h0)
+      .value("height_reference", r.h_ref)
+      .value("height_occupied", r.h_occupied);
   j.value("e0_occupied", r.e0_occupied).value("e0_cylinder", r.e0_cylinder);
   if (!r.curve.empty()) {
     const CurveRecord& last = r.curve.back();
-    j.value("final_time", last.time).value("final_p_top", last.p_top).value("final_displacement", last.displacement).value("final_strain", last.strain);
+    j.value("final_time", last.time)
+        .value("final_p_top", last.p_top)
+        .value("final_displacement", last.displacement)
+        .value("final_strain", last.strain);
     j.value("final_void_ratio", last.void_ratio).value("final_void_ratio_eq2", last.void_ratio_eq2);
     double p_max = 0, u_max = 0;
     for (const auto& cv : r.curve) {
@@ -258,8 +325,12 @@ void oedometer_json(JsonWriter& j, const CaseConfig& c, const RunnerState& st, c
   if (e.target_pressure > 0) {
     j.begin_object("target").value("pressure", e.target_pressure).value("reached", r.target_reached);
     if (r.target_reached)
-      j.value("time", r.target.time).value("time_after_start", r.target.time - r.t0).value("p_top", r.target.p_top)
-          .value("displacement", r.target.displacement).value("strain", r.target.strain).value("void_ratio_eq2", r.target.void_ratio_eq2)
+      j.value("time", r.target.time)
+          .value("time_after_start", r.target.time - r.t0)
+          .value("p_top", r.target.p_top)
+          .value("displacement", r.target.displacement)
+          .value("strain", r.target.strain)
+          .value("void_ratio_eq2", r.target.void_ratio_eq2)
           .value("void_ratio", r.target.void_ratio);
     j.end_object();
   }
@@ -267,7 +338,13 @@ void oedometer_json(JsonWriter& j, const CaseConfig& c, const RunnerState& st, c
   for (const auto& cv : r.curve) pts.push_back({cv.time, cv.strain, cv.p_top, cv.void_ratio_eq2});
   j.begin_array("load_steps");
   for (const auto& s : measure::load_steps(pts, e.load_steps, r.e0_cylinder))
-    j.begin_object().value("p_from", s.p_from).value("p_to", s.p_to).value("e_from", s.e_from).value("e_to", s.e_to).value("e_oed", s.e_oed).end_object();
+    j.begin_object()
+        .value("p_from", s.p_from)
+        .value("p_to", s.p_to)
+        .value("e_from", s.e_from)
+        .value("e_to", s.e_to)
+        .value("e_oed", s.e_oed)
+        .end_object();
   j.end_array();
   // pressure drops of the loading stages (those in which the plate moved in)
   j.begin_array("pressure_drops");
@@ -279,7 +356,12 @@ void oedometer_json(JsonWriter& j, const CaseConfig& c, const RunnerState& st, c
     if (sp.size() < 3 || !(sp.back().strain > sp.front().strain)) continue;
     for (const auto& d : measure::pressure_drops(sp, e.drop_threshold)) {
       if (d.p_before < e.min_pressure) continue;
-      j.begin_object().value("stage", c.stages[stage].name).value("time", d.time).value("p_before", d.p_before).value("size", d.size).end_object();
+      j.begin_object()
+          .value("stage", c.stages[stage].name)
+          .value("time", d.time)
+          .value("p_before", d.p_before)
+          .value("size", d.size)
+          .end_object();
       ++drops;
     }
   }
@@ -293,8 +375,9 @@ void oedometer_json(JsonWriter& j, const CaseConfig& c, const RunnerState& st, c
 
 }  // namespace
 
-std::string run_json(const CaseConfig& c, const BuiltCase& b, const RunnerState& st, const RunTimings& t, const std::string& status,
-                     const std::string& message, const std::string& command_line, const std::string& last_checkpoint) {
+std::string run_json(const CaseConfig& c, const BuiltCase& b, const RunnerState& st, const RunTimings& t,
+                     const std::string& status, const std::string& message, const std::string& command_line,
+                     const std::string& last_checkpoint) {
   const sim::Simulation& sim = *b.sim;
   JsonWriter j;
   j.begin_object();
@@ -315,11 +398,14 @@ std::string run_json(const CaseConfig& c, const BuiltCase& b, const RunnerState&
   for (const auto& w : sim.walls()) j.value({}, w.name);
   j.end_array().end_object();
   j.begin_object("timings").value("wall_seconds", t.wall_seconds).value("segment_wall_seconds", t.segment_wall_seconds);
-  j.value("segment_steps", t.segment_steps).value("steps_per_second", t.segment_wall_seconds > 0 ? t.segment_steps / t.segment_wall_seconds : 0.0);
+  j.value("segment_steps", t.segment_steps)
+      .value("steps_per_second", t.segment_wall_seconds > 0 ? t.segment_steps / t.segment_wall_seconds : 0.0);
   j.value("segments", st.segments).end_object();
   j.begin_object("summary").value("time", sim.time()).value("steps", sim.step_count());
   j.value("kinetic_energy", sim.kinetic_energy()).value("rotational_energy", sim.rotational_energy());
-  j.value("contacts", sim.contact_count()).value("coordination", sim.coordination_number()).value("checkpoints", st.checkpoints);
+  j.value("contacts", sim.contact_count())
+      .value("coordination", sim.coordination_number())
+      .value("checkpoints", st.checkpoints);
   if (!last_checkpoint.empty()) j.value("last_checkpoint", last_checkpoint);
   j.begin_array("stages");
   for (const auto& r : st.stages) {
@@ -329,13 +415,20 @@ std::string run_json(const CaseConfig& c, const BuiltCase& b, const RunnerState&
   }
   j.end_array().begin_array("walls");
   for (const auto& w : sim.walls())
-    j.begin_object().value("name", w.name).vec("force", w.force.x, w.force.y, w.force.z).vec("point", w.point.x, w.point.y, w.point.z)
-        .vec("displacement", w.displacement.x, w.displacement.y, w.displacement.z).end_object();
+    j.begin_object()
+        .value("name", w.name)
+        .vec("force", w.force.x, w.force.y, w.force.z)
+        .vec("point", w.point.x, w.point.y, w.point.z)
+        .vec("displacement", w.displacement.x, w.displacement.y, w.displacement.z)
+        .end_object();
   j.end_array().end_object();
   j.begin_object("grains").value("now", static_cast<std::int64_t>(sim.particles().n_owned()));
   std::int64_t inserted = 0;
   for (const auto& p : st.pours) inserted += p.inserted;
-  j.value("poured", inserted).value("removed", st.removed).value("removed_volume", st.removed_volume).value("removed_mass", st.removed_mass);
+  j.value("poured", inserted)
+      .value("removed", st.removed)
+      .value("removed_volume", st.removed_volume)
+      .value("removed_mass", st.removed_mass);
   j.end_object();
   pours_json(j, c, st);
   if (c.oedometer) oedometer_json(j, c, st, sim);

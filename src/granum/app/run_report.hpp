@@ -21,8 +21,9 @@ std::string series_header(const sim::Simulation& sim);
 // The columns an [oedometer] adds (docs/oedometer.md), each with its unit; starts with a comma.
 std::string oedometer_header();
 
-std::string run_json(const CaseConfig& c, const BuiltCase& b, const RunnerState& st, const RunTimings& t, const std::string& status,
-                     const std::string& message, const std::string& command_line, const std::string& last_checkpoint);
+std::string run_json(const CaseConfig& c, const BuiltCase& b, const RunnerState& st, const RunTimings& t,
+                     const std::string& status, const std::string& message, const std::string& command_line,
+                     const std::string& last_checkpoint);
 
 // The resolved case alone, as a JSON object (also printed by `granum check --json`).
 void write_case_json(class JsonWriter& j, const CaseConfig& c);

@@ -75,7 +75,8 @@ Runner::Runner(const CaseConfig& c, BuiltCase b, RunOptions o)
   st_.dt_rayleigh = b_.dt_rayleigh;
   st_.out_dir = std::filesystem::absolute(o_.out).string();
   servo_.resize(b_.sim->walls().size());
-  for (std::size_t w = 0; w < servo_.size(); ++w) servo_[w] = c_.walls[static_cast<std::size_t>(b_.wall_spec[w])].motion.servo;
+  for (std::size_t w = 0; w < servo_.size(); ++w)
+    servo_[w] = c_.walls[static_cast<std::size_t>(b_.wall_spec[w])].motion.servo;
   st_.servo_from.assign(servo_.size(), 0);
   st_.servo_t0.assign(servo_.size(), 0);
   st_.track_ids.assign(c_.tracks.size(), {});
@@ -116,17 +117,21 @@ void Runner::resume(RunnerState s, const std::filesystem::path& from_dir, const 
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator(o_.out / "checkpoints", ec)) {
     const std::string n = e.path().filename().string();
-    if (n.rfind("step_", 0) == 0 && n.size() == 22 && std::stoll(n.substr(5, 12)) <= step) checkpoints_.push_back(e.path());
+    if (n.rfind("step_", 0) == 0 && n.size() == 22 && std::stoll(n.substr(5, 12)) <= step)
+      checkpoints_.push_back(e.path());
   }
   std::sort(checkpoints_.begin(), checkpoints_.end());
   event("restart", fmt::format("continued from {} at step {} (segment {})", checkpoint.string(), step, st_.segments));
 }
 
-double Runner::wall_now() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+double Runner::wall_now() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+}
 
 void Runner::event(const std::string& kind, const std::string& message) {
   const std::string stage = st_.stage < c_.stages.size() ? c_.stages[st_.stage].name : "";
-  events_.add_row(fmt::format("{},{},{},{},{}", g(b_.sim->time()), b_.sim->step_count(), csv_quote(stage), kind, csv_quote(message)));
+  events_.add_row(fmt::format("{},{},{},{},{}", g(b_.sim->time()), b_.sim->step_count(), csv_quote(stage), kind,
+                              csv_quote(message)));
 }
 
 void Runner::warn(const std::string& message) {
@@ -171,18 +176,35 @@ void Runner::begin_stage() {
   stage_wall_step0_ = sim.step_count();
   std::string end;
   switch (s.end) {
-    case EndKind::time: end = fmt::format("time = {:g} s", s.value); break;
-    case EndKind::steps: end = fmt::format("steps = {:g}", s.value); break;
-    case EndKind::kinetic_energy_below: end = fmt::format("kinetic energy below {:g} J", s.value); break;
-    case EndKind::wall_force_above: end = fmt::format("force ({}) on wall {} above {:g} N", s.component, s.wall, s.value); break;
-    case EndKind::wall_pressure_above: end = fmt::format("pressure on wall {} above {:g} Pa", s.wall, s.value); break;
-    case EndKind::wall_displacement: end = fmt::format("wall {} moved {:g} m", s.wall, s.value); break;
-    case EndKind::kinetic_energy_per_grain_below: end = fmt::format("kinetic energy per grain below {:g} J", s.value); break;
-    case EndKind::poured: end = "all grains poured"; break;
+    case EndKind::time:
+      end = fmt::format("time = {:g} s", s.value);
+      break;
+    case EndKind::steps:
+      end = fmt::format("steps = {:g}", s.value);
+      break;
+    case EndKind::kinetic_energy_below:
+      end = fmt::format("kinetic energy below {:g} J", s.value);
+      break;
+    case EndKind::wall_force_above:
+      end = fmt::format("force ({}) on wall {} above {:g} N", s.component, s.wall, s.value);
+      break;
+    case EndKind::wall_pressure_above:
+      end = fmt::format("pressure on wall {} above {:g} Pa", s.wall, s.value);
+      break;
+    case EndKind::wall_displacement:
+      end = fmt::format("wall {} moved {:g} m", s.wall, s.value);
+      break;
+    case EndKind::kinetic_energy_per_grain_below:
+      end = fmt::format("kinetic energy per grain below {:g} J", s.value);
+      break;
+    case EndKind::poured:
+      end = "all grains poured";
+      break;
   }
   if (s.poured && s.end != EndKind::poured) end += ", once all grains are poured";
-  event("stage_start", fmt::format("stage {} of {}{}: ends at {}{}", st_.stage + 1, c_.stages.size(), s.kind.empty() ? "" : " (" + s.kind + ")",
-                                   end, added ? fmt::format("; inserted {} grains", added) : ""));
+  event("stage_start", fmt::format("stage {} of {}{}: ends at {}{}", st_.stage + 1, c_.stages.size(),
+                                   s.kind.empty() ? "" : " (" + s.kind + ")", end,
+                                   added ? fmt::format("; inserted {} grains", added) : ""));
 }
 
 double Runner::stage_quantity(const StageSpec& s) const {
@@ -197,28 +219,39 @@ double Runner::stage_quantity(const StageSpec& s) const {
   const walls::Wall& wall = sim.walls()[static_cast<std::size_t>(w)];
   // the compressive normal load N_w = sum f_k . n_k (measure/wall_load.hpp): for a plane it equals
   // -F.n; for a disk it counts the grains on either face as pressing it
-  const real_t f_n = s.end == EndKind::wall_force_above && s.component != "normal" ? 0 : measure::wall_load(sim, w).normal;
+  const real_t f_n =
+      s.end == EndKind::wall_force_above && s.component != "normal" ? 0 : measure::wall_load(sim, w).normal;
   switch (s.end) {
     case EndKind::wall_force_above:
       if (s.component == "normal") return f_n;
       if (s.component == "magnitude") return norm(wall.force);
       return std::fabs(wall.force[s.component[0] - 'x']);
-    case EndKind::wall_pressure_above: return f_n / s.area;
-    case EndKind::wall_displacement: return norm(wall.displacement - st_.wall_disp0[static_cast<std::size_t>(w)]);
-    default: return 0;
+    case EndKind::wall_pressure_above:
+      return f_n / s.area;
+    case EndKind::wall_displacement:
+      return norm(wall.displacement - st_.wall_disp0[static_cast<std::size_t>(w)]);
+    default:
+      return 0;
   }
 }
 
 std::string Runner::stage_quantity_text(const StageSpec& s) const {
   switch (s.end) {
-    case EndKind::kinetic_energy_below: return fmt::format("KE {:.3g} J (target < {:.3g})", stage_quantity(s), s.value);
+    case EndKind::kinetic_energy_below:
+      return fmt::format("KE {:.3g} J (target < {:.3g})", stage_quantity(s), s.value);
     case EndKind::kinetic_energy_per_grain_below:
-      return fmt::format("KE/grain {:.3g} J (target < {:.3g}){}", stage_quantity(s), s.value, all_poured() ? "" : ", pouring");
-    case EndKind::poured: return all_poured() ? "all poured" : "pouring";
-    case EndKind::wall_force_above: return fmt::format("F({}) {:.4g} N of {:.4g}", s.wall, stage_quantity(s), s.value);
-    case EndKind::wall_pressure_above: return fmt::format("p({}) {:.4g} Pa of {:.4g}", s.wall, stage_quantity(s), s.value);
-    case EndKind::wall_displacement: return fmt::format("u({}) {:.4g} m of {:.4g}", s.wall, stage_quantity(s), s.value);
-    default: return {};
+      return fmt::format("KE/grain {:.3g} J (target < {:.3g}){}", stage_quantity(s), s.value,
+                         all_poured() ? "" : ", pouring");
+    case EndKind::poured:
+      return all_poured() ? "all poured" : "pouring";
+    case EndKind::wall_force_above:
+      return fmt::format("F({}) {:.4g} N of {:.4g}", s.wall, stage_quantity(s), s.value);
+    case EndKind::wall_pressure_above:
+      return fmt::format("p({}) {:.4g} Pa of {:.4g}", s.wall, stage_quantity(s), s.value);
+    case EndKind::wall_displacement:
+      return fmt::format("u({}) {:.4g} m of {:.4g}", s.wall, stage_quantity(s), s.value);
+    default:
+      return {};
   }
 }
 
@@ -228,15 +261,19 @@ std::string Runner::check_end(const StageSpec& s) const {
   const double half = 0.5 * sim.dt();
   const std::int64_t steps = sim.step_count() - st_.stage_step0;
   switch (s.end) {
-    case EndKind::time: return elapsed >= s.value - half ? "condition" : "";
-    case EndKind::steps: return static_cast<double>(steps) >= s.value ? "condition" : "";
-    default: break;
+    case EndKind::time:
+      return elapsed >= s.value - half ? "condition" : "";
+    case EndKind::steps:
+      return static_cast<double>(steps) >= s.value ? "condition" : "";
+    default:
+      break;
   }
   if (elapsed >= s.min_time - half && (!s.poured || all_poured())) {
     if (s.end == EndKind::poured) return "condition";
     if (s.end == EndKind::kinetic_energy_below || s.end == EndKind::kinetic_energy_per_grain_below) {
       if (steps % s.check_every == 0 && stage_quantity(s) < s.value) return "condition";
-    } else if (stage_quantity(s) >= s.value * (1 - 1e-12)) {  // a constant-speed wall lands on its value within rounding
+    } else if (stage_quantity(s) >=
+               s.value * (1 - 1e-12)) {  // a constant-speed wall lands on its value within rounding
       return "condition";
     }
   }
@@ -252,9 +289,12 @@ void Runner::end_stage(const std::string& reason) {
   r.end_reason = reason;
   if (st_.oedo.started) stage_drops(st_.stage);
   if (reason == "max_time")
-    warn(fmt::format("stage '{}' reached max_time = {:g} s before its end condition ({})", s.name, *s.max_time, stage_quantity_text(s)));
-  event("stage_end", fmt::format("stage '{}' ended after {:.6g} s, {} steps ({}){}", s.name, r.t_end - r.t_start, r.step_end - r.step_start,
-                                 reason, s.end == EndKind::time || s.end == EndKind::steps ? "" : "; " + stage_quantity_text(s)));
+    warn(fmt::format("stage '{}' reached max_time = {:g} s before its end condition ({})", s.name, *s.max_time,
+                     stage_quantity_text(s)));
+  event("stage_end",
+        fmt::format("stage '{}' ended after {:.6g} s, {} steps ({}){}", s.name, r.t_end - r.t_start,
+                    r.step_end - r.step_start, reason,
+                    s.end == EndKind::time || s.end == EndKind::steps ? "" : "; " + stage_quantity_text(s)));
 }
 
 bool Runner::all_poured() const {
@@ -276,9 +316,10 @@ void Runner::start_pours(const std::string& stage) {
     p.t0 = sim.time();
     double v = 0;
     for (double d : p.remaining) v += pi / 6 * d * d * d;
-    event("pour_start", fmt::format("[[particles]] {} ({}): drew {} grains of {:.6g} m^3 ({:.6g} kg); {}", k + 1, s.dist.kind, p.drawn, v,
-                                    v * c_.materials[static_cast<std::size_t>(material_of(c_, s.material))].m.density,
-                                    s.batch_every > 0 ? fmt::format("a batch every {:g} s", s.batch_every) : "in one batch"));
+    event("pour_start",
+          fmt::format("[[particles]] {} ({}): drew {} grains of {:.6g} m^3 ({:.6g} kg); {}", k + 1, s.dist.kind,
+                      p.drawn, v, v * c_.materials[static_cast<std::size_t>(material_of(c_, s.material))].m.density,
+                      s.batch_every > 0 ? fmt::format("a batch every {:g} s", s.batch_every) : "in one batch"));
     st_.pours.push_back(p);
     pour_batch(st_.pours.back());
   }
@@ -313,13 +354,15 @@ void Runner::pour_batch(PourRecord& p) {
   for (std::size_t k = 0; k < ps.n_owned(); ++k)
     if (ps.id[k] >= first) fresh.push_back({ps.id[k], ps.radius[k], ps.material[k], ps.x[k], ps.v[k], {}});
   check_room(c_, s, fresh, sim, b_.wall_spec);
-  event("pour_batch", fmt::format("[[particles]] {}: inserted {} grains ({} of {}, {} left)", p.source + 1, added, p.inserted, p.drawn,
-                                  p.remaining.size()));
+  event("pour_batch", fmt::format("[[particles]] {}: inserted {} grains ({} of {}, {} left)", p.source + 1, added,
+                                  p.inserted, p.drawn, p.remaining.size()));
   if (s.batch_every <= 0 && !p.remaining.empty())
-    throw InputError(fmt::format("{}: the pour placed only {} of {} grains in its region in one batch ({} tries per grain); give batch_every "
-                                 "= T [s] to insert the rest in later batches once the first have fallen, or enlarge the region",
-                                 s.where, p.inserted, p.drawn, pour_config(s, 0, 0, 0).max_attempts));
-  if (p.remaining.empty()) event("pour_done", fmt::format("[[particles]] {}: all {} grains inserted", p.source + 1, p.inserted));
+    throw InputError(fmt::format(
+        "{}: the pour placed only {} of {} grains in its region in one batch ({} tries per grain); give batch_every "
+        "= T [s] to insert the rest in later batches once the first have fallen, or enlarge the region",
+        s.where, p.inserted, p.drawn, pour_config(s, 0, 0, 0).max_attempts));
+  if (p.remaining.empty())
+    event("pour_done", fmt::format("[[particles]] {}: all {} grains inserted", p.source + 1, p.inserted));
 }
 
 void Runner::level(const StageSpec& s) {
@@ -342,8 +385,10 @@ void Runner::level(const StageSpec& s) {
   st_.removed += static_cast<std::int64_t>(ids.size());
   st_.removed_volume += v;
   st_.removed_mass += m;
-  event("leveling", fmt::format("removed {} of {} grains with their {} above z = {:.6g} m: volume {:.10g} m^3, mass {:.10g} kg; {} remain", ids.size(),
-                                before, s.remove_by_top ? "top" : "centre", *s.remove_above, v, m, sim.particles().n_owned()));
+  event("leveling",
+        fmt::format(
+            "removed {} of {} grains with their {} above z = {:.6g} m: volume {:.10g} m^3, mass {:.10g} kg; {} remain",
+            ids.size(), before, s.remove_by_top ? "top" : "centre", *s.remove_above, v, m, sim.particles().n_owned()));
 }
 
 void Runner::pick_tracks(const std::string& stage) {
@@ -354,15 +399,17 @@ void Runner::pick_tracks(const std::string& stage) {
     std::vector<std::int64_t> ids;
     if (t.nearest) {
       if (sim.particles().n_owned() == 0)
-        throw InputError(fmt::format("{}: [[track]] '{}' picks the grain nearest a point at the start of stage '{}', which holds no grains; "
-                                     "give stage = \"...\" (a stage after the pour)",
-                                     t.where, t.name, stage.empty() ? c_.stages[st_.stage].name : stage));
+        throw InputError(fmt::format(
+            "{}: [[track]] '{}' picks the grain nearest a point at the start of stage '{}', which holds no grains; "
+            "give stage = \"...\" (a stage after the pour)",
+            t.where, t.name, stage.empty() ? c_.stages[st_.stage].name : stage));
       for (auto id : measure::pick_nearest(sim.particles(), *t.nearest, t.neighbours)) ids.push_back(id);
     } else {
       for (auto id : t.ids) {
         if (sim.particles().slot_of(id) < 0)
-          throw InputError(fmt::format("{}: [[track]] '{}': no grain has id {} at the start of stage '{}' (ids 0 .. {})", t.where, t.name, id,
-                                       c_.stages[st_.stage].name, sim.particles().next_id() - 1));
+          throw InputError(
+              fmt::format("{}: [[track]] '{}': no grain has id {} at the start of stage '{}' (ids 0 .. {})", t.where,
+                          t.name, id, c_.stages[st_.stage].name, sim.particles().next_id() - 1));
         ids.push_back(id);
       }
     }
@@ -414,9 +461,11 @@ void Runner::start_oedometer() {
   r.grains = static_cast<std::int64_t>(p.n_owned());
   r.e0_occupied = o.grain_volume > 0 ? (area * top - o.grain_volume) / o.grain_volume : 0;
   r.e0_cylinder = o.grain_volume > 0 ? (area * r.h_ref - o.grain_volume) / o.grain_volume : 0;
-  event("oedometer_start", fmt::format("{} grains, V_gr = {:.6g} m^3, m = {:.6g} kg; e0 = {:.4f} from the occupied height {:.6g} m, e0 = {:.4f} "
-                                       "from the cylinder volume (H = {:.6g} m); plate gap {:.6g} m",
-                                       r.grains, r.grain_volume, r.grain_mass, r.e0_occupied, r.h_occupied, r.e0_cylinder, r.h_ref, r.h0));
+  event("oedometer_start",
+        fmt::format(
+            "{} grains, V_gr = {:.6g} m^3, m = {:.6g} kg; e0 = {:.4f} from the occupied height {:.6g} m, e0 = {:.4f} "
+            "from the cylinder volume (H = {:.6g} m); plate gap {:.6g} m",
+            r.grains, r.grain_volume, r.grain_mass, r.e0_occupied, r.h_occupied, r.e0_cylinder, r.h_ref, r.h0));
 }
 
 std::string Runner::oedometer_columns() {
@@ -433,7 +482,8 @@ std::string Runner::oedometer_columns() {
   const auto& w = sim.walls();
   const walls::Wall& top = w[static_cast<std::size_t>(oedo_top_)];
   const walls::Wall& bot = w[static_cast<std::size_t>(oedo_bottom_)];
-  const double rate = o.height > 0 ? std::fabs(dot(top.velocity, top.normal) + dot(bot.velocity, bot.normal)) / o.height : 0;
+  const double rate =
+      o.height > 0 ? std::fabs(dot(top.velocity, top.normal) + dot(bot.velocity, bot.normal)) / o.height : 0;
   const auto& p = sim.particles();
   double dsum = 0, mass = 0;
   for (std::size_t k = 0; k < p.n_owned(); ++k) {
@@ -443,14 +493,16 @@ std::string Runner::oedometer_columns() {
   const double d_mean = p.n_owned() ? dsum / static_cast<double>(p.n_owned()) : 0;
   const double rho = o.grain_volume > 0 ? mass / o.grain_volume : 0;
   const double inertial = o.p_top > 0 ? rate * d_mean * std::sqrt(rho / o.p_top) : nan;
-  const double balance = o.p_bottom > 0 ? (o.p_top + o.weight / area - o.f_side_z / area - o.p_bottom) / o.p_bottom : nan;
+  const double balance =
+      o.p_bottom > 0 ? (o.p_top + o.weight / area - o.f_side_z / area - o.p_bottom) / o.p_bottom : nan;
   if (r.started) {
     CurveRecord cr{sim.time(), u, strain, o.p_top, o.void_ratio, e_eq2, st_.stage};
     r.curve.push_back(cr);
     if (e.target_pressure > 0 && !r.target_reached && o.p_top >= e.target_pressure * (1 - 1e-12)) {
       r.target_reached = true;
       r.target = cr;
-      event("target_pressure", fmt::format("p_top = {:.6g} Pa reached at u = {:.6g} m (strain {:.4g} %), e = {:.4f} (Eq. 2), {:.6g} s after the start",
+      event("target_pressure", fmt::format("p_top = {:.6g} Pa reached at u = {:.6g} m (strain {:.4g} %), e = {:.4f} "
+                                           "(Eq. 2), {:.6g} s after the start",
                                            o.p_top, u, 100 * strain, e_eq2, sim.time() - r.t0));
     }
     if (o.p_top >= e.min_pressure && o.p_top > 0) {
@@ -460,9 +512,11 @@ std::string Runner::oedometer_columns() {
           ++r.rows_inertial;
           if (!r.warned_inertial) {
             r.warned_inertial = true;
-            warn(fmt::format("oedometer: inertial number I = {:.3g} > {:g} at p_top = {:.4g} Pa (strain rate {:.4g} 1/s): the compression is not "
-                             "quasi-static; move the plate slower",
-                             inertial, e.inertial_limit, o.p_top, rate));
+            warn(
+                fmt::format("oedometer: inertial number I = {:.3g} > {:g} at p_top = {:.4g} Pa (strain rate {:.4g} "
+                            "1/s): the compression is not "
+                            "quasi-static; move the plate slower",
+                            inertial, e.inertial_limit, o.p_top, rate));
           }
         }
       }
@@ -472,17 +526,19 @@ std::string Runner::oedometer_columns() {
           ++r.rows_balance;
           if (!r.warned_balance) {
             r.warned_balance = true;
-            warn(fmt::format("oedometer: force balance off by {:.3g} % (p_top + W/A - F_side,z/A = {:.6g} Pa against p_bottom = {:.6g} Pa; limit "
-                             "{:g} %): the sample is not in quasi-static equilibrium",
-                             100 * balance, o.p_top + o.weight / area - o.f_side_z / area, o.p_bottom, 100 * e.balance_limit));
+            warn(fmt::format(
+                "oedometer: force balance off by {:.3g} % (p_top + W/A - F_side,z/A = {:.6g} Pa against p_bottom = "
+                "{:.6g} Pa; limit "
+                "{:g} %): the sample is not in quasi-static equilibrium",
+                100 * balance, o.p_top + o.weight / area - o.f_side_z / area, o.p_bottom, 100 * e.balance_limit));
           }
         }
       }
     }
   }
-  return fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", g(o.p_top), g(o.p_bottom), g(o.sigma_r), g(o.k0), g(o.f_side_z),
-                     g(o.weight), g(o.height), g(u), g(strain), g(o.void_ratio), g(e_eq2), g(o.porosity), g(inertial), g(balance),
-                     p.n_owned(), g(o.grain_volume));
+  return fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", g(o.p_top), g(o.p_bottom), g(o.sigma_r),
+                     g(o.k0), g(o.f_side_z), g(o.weight), g(o.height), g(u), g(strain), g(o.void_ratio), g(e_eq2),
+                     g(o.porosity), g(inertial), g(balance), p.n_owned(), g(o.grain_volume));
 }
 
 void Runner::track_rows() {
@@ -505,8 +561,8 @@ void Runner::stage_drops(std::uint32_t stage) {
   if (pts.size() < 3 || !(pts.back().strain > pts.front().strain)) return;  // the plate did not move in: no loading
   for (const auto& d : measure::pressure_drops(pts, c_.oedometer->drop_threshold))
     if (d.p_before >= c_.oedometer->min_pressure)  // below it: the plate finding its seat, not a rearrangement
-      event("pressure_drop", fmt::format("at t = {:.8g} s: p_top fell by {:.6g} Pa from {:.6g} Pa ({:.3g} %)", d.time, d.size, d.p_before,
-                                       100 * d.size / d.p_before));
+      event("pressure_drop", fmt::format("at t = {:.8g} s: p_top fell by {:.6g} Pa from {:.6g} Pa ({:.3g} %)", d.time,
+                                         d.size, d.p_before, 100 * d.size / d.p_before));
 }
 
 void Runner::write_oedometer_curve() {
@@ -514,10 +570,12 @@ void Runner::write_oedometer_curve() {
   std::vector<measure::CurvePoint> pts;
   for (const auto& c : cv) pts.push_back({c.time, c.strain, c.p_top, c.void_ratio_eq2});
   const auto tangent = measure::tangent_modulus(pts, c_.oedometer->tangent_window);
-  std::string s = "time [s],stage,displacement [m],strain [-],p_top [Pa],void_ratio [-],void_ratio_eq2 [-],e_oed_tangent [Pa]\n";
+  std::string s =
+      "time [s],stage,displacement [m],strain [-],p_top [Pa],void_ratio [-],void_ratio_eq2 [-],e_oed_tangent [Pa]\n";
   for (std::size_t k = 0; k < cv.size(); ++k)
-    s += fmt::format("{},{},{},{},{},{},{},{}\n", g(cv[k].time), csv_quote(c_.stages[cv[k].stage].name), g(cv[k].displacement), g(cv[k].strain),
-                     g(cv[k].p_top), g(cv[k].void_ratio), g(cv[k].void_ratio_eq2), g(tangent[k]));
+    s += fmt::format("{},{},{},{},{},{},{},{}\n", g(cv[k].time), csv_quote(c_.stages[cv[k].stage].name),
+                     g(cv[k].displacement), g(cv[k].strain), g(cv[k].p_top), g(cv[k].void_ratio),
+                     g(cv[k].void_ratio_eq2), g(tangent[k]));
   io::write_atomically(o_.out / "oedometer.csv", s);
 }
 
@@ -544,10 +602,12 @@ void Runner::series_row() {
   const sim::Simulation& sim = *b_.sim;
   if (st_.last_series_step == sim.step_count()) return;
   st_.last_series_step = sim.step_count();
-  std::string row = fmt::format("{},{},{},{},{},{},{}", g(sim.time()), sim.step_count(), g(sim.kinetic_energy()), g(sim.rotational_energy()),
-                                sim.contact_count(), g(sim.coordination_number()), g(sim.diagnostics().max_overlap_ratio));
+  std::string row = fmt::format("{},{},{},{},{},{},{}", g(sim.time()), sim.step_count(), g(sim.kinetic_energy()),
+                                g(sim.rotational_energy()), sim.contact_count(), g(sim.coordination_number()),
+                                g(sim.diagnostics().max_overlap_ratio));
   for (const auto& w : sim.walls())
-    row += fmt::format(",{},{},{},{},{},{}", g(w.force.x), g(w.force.y), g(w.force.z), g(w.point.x), g(w.point.y), g(w.point.z));
+    row += fmt::format(",{},{},{},{},{},{}", g(w.force.x), g(w.force.y), g(w.force.z), g(w.point.x), g(w.point.y),
+                       g(w.point.z));
   if (c_.oedometer) row += oedometer_columns();
   series_.add_row(row);
   track_rows();
@@ -565,7 +625,8 @@ void Runner::write_outputs(bool force) {
   const OutputSpec& o = c_.output;
   const double t = sim.time(), half = 0.5 * sim.dt();
   const std::int64_t step = sim.step_count();
-  auto due = [&](const std::optional<real_t>& every, const std::optional<std::int64_t>& steps, std::int64_t def, std::int64_t& next) {
+  auto due = [&](const std::optional<real_t>& every, const std::optional<std::int64_t>& steps, std::int64_t def,
+                 std::int64_t& next) {
     if (force) return true;
     if (every) {
       if (t < static_cast<double>(next) * *every - half) return false;
@@ -623,8 +684,8 @@ void Runner::write_run_json(const std::string& status, const std::string& messag
   t.wall_seconds = st_.wall_seconds + wall_now();
   t.segment_wall_seconds = wall_now();
   t.segment_steps = b_.sim->step_count() - segment_step0_;
-  io::write_atomically(o_.out / "run.json",
-                       run_json(c_, b_, st_, t, status, message, o_.command_line, last_checkpoint_.empty() ? "" : last_checkpoint_.string()));
+  io::write_atomically(o_.out / "run.json", run_json(c_, b_, st_, t, status, message, o_.command_line,
+                                                     last_checkpoint_.empty() ? "" : last_checkpoint_.string()));
 }
 
 void Runner::write_final_particles() {
@@ -633,9 +694,9 @@ void Runner::write_final_particles() {
   std::string s = "id,radius,material,x,y,z,vx,vy,vz,wx,wy,wz\n";
   for (index_t k : p.by_id()) {
     const auto i = static_cast<std::size_t>(k);
-    s += fmt::format("{},{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", p.id[i], p.radius[i],
-                     b_.sim->materials()[p.material[i]].name, p.x[i].x, p.x[i].y, p.x[i].z, p.v[i].x, p.v[i].y, p.v[i].z, p.omega[i].x,
-                     p.omega[i].y, p.omega[i].z);
+    s += fmt::format("{},{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", p.id[i],
+                     p.radius[i], b_.sim->materials()[p.material[i]].name, p.x[i].x, p.x[i].y, p.x[i].z, p.v[i].x,
+                     p.v[i].y, p.v[i].z, p.omega[i].x, p.omega[i].y, p.omega[i].z);
   }
   io::write_atomically(o_.out / "particles_final.csv", s);
 }
@@ -653,14 +714,23 @@ void Runner::report_progress() {
   p.steps_per_second = dw > 0 ? static_cast<double>(sim.step_count() - stage_wall_step0_) / dw : 0;
   const double elapsed = sim.time() - st_.stage_t0;
   switch (s.end) {
-    case EndKind::time: p.fraction = elapsed / s.value; break;
-    case EndKind::steps: p.fraction = static_cast<double>(sim.step_count() - st_.stage_step0) / s.value; break;
+    case EndKind::time:
+      p.fraction = elapsed / s.value;
+      break;
+    case EndKind::steps:
+      p.fraction = static_cast<double>(sim.step_count() - st_.stage_step0) / s.value;
+      break;
     case EndKind::kinetic_energy_below:
     case EndKind::kinetic_energy_per_grain_below:
-    case EndKind::poured: p.fraction = s.max_time ? elapsed / *s.max_time : -1; break;
-    default: p.fraction = std::max(0.0, stage_quantity(s) / s.value); break;
+    case EndKind::poured:
+      p.fraction = s.max_time ? elapsed / *s.max_time : -1;
+      break;
+    default:
+      p.fraction = std::max(0.0, stage_quantity(s) / s.value);
+      break;
   }
-  if (p.fraction > 0 && dw > 0 && (s.end == EndKind::time || s.end == EndKind::steps)) p.eta_seconds = dw * (1 - p.fraction) / p.fraction;
+  if (p.fraction > 0 && dw > 0 && (s.end == EndKind::time || s.end == EndKind::steps))
+    p.eta_seconds = dw * (1 - p.fraction) / p.fraction;
   if (p.eta_seconds < 0 && s.max_time && p.steps_per_second > 0)  // an upper bound
     p.eta_seconds = (*s.max_time - elapsed) / sim.dt() / p.steps_per_second;
   p.quantity = stage_quantity_text(s);
@@ -676,8 +746,8 @@ RunOutcome Runner::run() {
   if (!resumed_) {
     series_ = CsvLog(o_.out / "series.csv", series_header(sim) + (c_.oedometer ? oedometer_header() : ""));
     events_ = CsvLog(o_.out / "events.csv", "time [s],step [-],stage,kind,message");
-    event("run_start", fmt::format("case {}, {} stages, dt = {:.4g} s = {:.3g} dt_Rayleigh", c_.path, c_.stages.size(), st_.dt,
-                                   st_.dt / st_.dt_rayleigh));
+    event("run_start", fmt::format("case {}, {} stages, dt = {:.4g} s = {:.3g} dt_Rayleigh", c_.path, c_.stages.size(),
+                                   st_.dt, st_.dt / st_.dt_rayleigh));
     for (const auto& w : b_.warnings) warn(w);
   }
   if (c_.output.vtk) {
@@ -718,8 +788,8 @@ RunOutcome Runner::run() {
         event("interrupted", fmt::format("signal {} ({}); checkpoint written", s, s == SIGINT ? "SIGINT" : "SIGTERM"));
         // no extra series row or frame here: the restarted run's outputs must equal an uninterrupted run's
         periodic_checkpoint();
-        write_run_json("interrupted", fmt::format("stopped by {}; continue with: granum restart {}", s == SIGINT ? "SIGINT" : "SIGTERM",
-                                                  last_checkpoint_.string()));
+        write_run_json("interrupted", fmt::format("stopped by {}; continue with: granum restart {}",
+                                                  s == SIGINT ? "SIGINT" : "SIGTERM", last_checkpoint_.string()));
         return RunOutcome::interrupted;
       }
       if ((by_steps || by_clock) && st_.stage < c_.stages.size()) periodic_checkpoint();

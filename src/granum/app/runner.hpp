@@ -92,8 +92,8 @@ class Runner {
   CsvLog series_, events_;
   std::unique_ptr<io::VtkSeries> vtk_;
   Progress progress_;
-  std::vector<std::optional<ServoSpec>> servo_;  // per sim wall, from the [[wall]] and started stages
-  std::vector<CsvLog> tracks_;                   // per [[track]], open once picked
+  std::vector<std::optional<ServoSpec>> servo_;            // per sim wall, from the [[wall]] and started stages
+  std::vector<CsvLog> tracks_;                             // per [[track]], open once picked
   int oedo_top_ = -1, oedo_bottom_ = -1, oedo_side_ = -1;  // sim wall indices
   std::chrono::steady_clock::time_point t0_;
   double last_flush_ = 0, last_ckpt_wall_ = 0, stage_wall0_ = 0;

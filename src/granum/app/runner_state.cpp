@@ -21,7 +21,11 @@ struct Out {
     std::memcpy(&u, &v, 8);
     u64(u);
   }
-  void vec(const Vec3& v) { f64(v.x); f64(v.y); f64(v.z); }
+  void vec(const Vec3& v) {
+    f64(v.x);
+    f64(v.y);
+    f64(v.z);
+  }
   void str(const std::string& s) {
     u64(s.size());
     b.insert(b.end(), s.begin(), s.end());
@@ -50,7 +54,9 @@ struct In {
   }
   Vec3 vec() {
     Vec3 v;
-    v.x = f64(); v.y = f64(); v.z = f64();
+    v.x = f64();
+    v.y = f64();
+    v.z = f64();
     return v;
   }
   std::size_t count(std::size_t each) {
@@ -114,7 +120,8 @@ std::vector<std::uint8_t> encode(const RunnerState& s) {
   o.f64(s.removed_mass);
   const OedometerRecord& e = s.oedo;
   o.u64(e.started);
-  for (double v : {e.t0, e.u0, e.h0, e.h_ref, e.h_occupied, e.grain_volume, e.grain_mass, e.e0_occupied, e.e0_cylinder, e.max_inertial, e.max_balance})
+  for (double v : {e.t0, e.u0, e.h0, e.h_ref, e.h_occupied, e.grain_volume, e.grain_mass, e.e0_occupied, e.e0_cylinder,
+                   e.max_inertial, e.max_balance})
     o.f64(v);
   o.i64(e.grains);
   o.i64(e.rows_inertial);
@@ -190,8 +197,8 @@ RunnerState decode_runner_state(const std::vector<std::uint8_t>& bytes) {
   s.removed_mass = in.f64();
   OedometerRecord& e = s.oedo;
   e.started = in.u64() != 0;
-  for (double* v : {&e.t0, &e.u0, &e.h0, &e.h_ref, &e.h_occupied, &e.grain_volume, &e.grain_mass, &e.e0_occupied, &e.e0_cylinder, &e.max_inertial,
-                    &e.max_balance})
+  for (double* v : {&e.t0, &e.u0, &e.h0, &e.h_ref, &e.h_occupied, &e.grain_volume, &e.grain_mass, &e.e0_occupied,
+                    &e.e0_cylinder, &e.max_inertial, &e.max_balance})
     *v = in.f64();
   e.grains = in.i64();
   e.rows_inertial = in.i64();

@@ -50,16 +50,24 @@ std::string show(const toml::node& n) {
 
 static std::string type_name(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::table: return "a table";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a float";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::table:
+      return "a table";
     case toml::node_type::date:
     case toml::node_type::time:
-    case toml::node_type::date_time: return "a date/time";
-    default: return "nothing";
+    case toml::node_type::date_time:
+      return "a date/time";
+    default:
+      return "nothing";
   }
 }
 
@@ -72,7 +80,8 @@ int edit_distance(std::string_view a, std::string_view b) {
     for (std::size_t j = 1; j <= m; ++j) {
       const int cost = a[i - 1] == b[j - 1] ? 0 : 1;
       d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
   return d[n][m];
 }
@@ -82,7 +91,10 @@ std::string nearest(std::string_view s, const std::vector<std::string>& options)
   int bd = 1 << 30;
   for (const auto& o : options) {
     const int dd = edit_distance(s, o);
-    if (dd < bd) { bd = dd; best = o; }
+    if (dd < bd) {
+      bd = dd;
+      best = o;
+    }
   }
   // a typo: a few edits, fewer than half the word
   const int limit = std::max(2, static_cast<int>(s.size()) / 3);
@@ -108,8 +120,8 @@ TableReader::TableReader(const toml::table& t, std::string path, std::vector<std
     const std::string near = nearest(k.str(), allowed);
     const std::string loc = where(k.source().begin.line ? k.source() : v.source());
     if (!near.empty())
-      throw InputError(fmt::format("{}: unknown key '{}'; did you mean '{}'? (valid keys here: {})", loc, key_path(k.str()),
-                                   key_path(near), join(allowed)));
+      throw InputError(fmt::format("{}: unknown key '{}'; did you mean '{}'? (valid keys here: {})", loc,
+                                   key_path(k.str()), key_path(near), join(allowed)));
     throw InputError(fmt::format("{}: unknown key '{}'; valid keys here: {}", loc, key_path(k.str()), join(allowed)));
   }
 }
@@ -140,7 +152,8 @@ const toml::node& TableReader::require(std::string_view key, std::string_view ex
 }
 
 void TableReader::bad_type(std::string_view key, const toml::node& n, std::string_view expected) const {
-  throw InputError(fmt::format("{}: {} = {} is {}; expected {}", where(n.source()), key_path(key), show(n), type_name(n), expected));
+  throw InputError(
+      fmt::format("{}: {} = {} is {}; expected {}", where(n.source()), key_path(key), show(n), type_name(n), expected));
 }
 
 static std::string number_expectation(Range r, std::string_view unit) {
@@ -176,13 +189,15 @@ std::optional<std::int64_t> TableReader::opt_integer(std::string_view key, std::
   std::int64_t v = 0;
   if (const auto* i = n->as_integer()) {
     v = i->get();
-  } else if (const auto* f = n->as_floating_point(); f && std::isfinite(f->get()) && f->get() == std::floor(f->get()) &&
-                                                      std::fabs(f->get()) < 9e15) {
+  } else if (const auto* f = n->as_floating_point();
+             f && std::isfinite(f->get()) && f->get() == std::floor(f->get()) && std::fabs(f->get()) < 9e15) {
     v = static_cast<std::int64_t>(f->get());  // 1e6 is a natural way to write a step count
   } else {
     bad_type(key, *n, exp);
   }
-  if (v < lo || v > hi) throw InputError(fmt::format("{}: {} = {} is out of range; expected {}", where(n->source()), key_path(key), show(*n), exp));
+  if (v < lo || v > hi)
+    throw InputError(
+        fmt::format("{}: {} = {} is out of range; expected {}", where(n->source()), key_path(key), show(*n), exp));
   return v;
 }
 
@@ -210,13 +225,14 @@ std::string TableReader::string(std::string_view key) const {
   return *opt_string(key);
 }
 
-std::optional<std::string> TableReader::opt_choice(std::string_view key, const std::vector<std::string>& options) const {
+std::optional<std::string> TableReader::opt_choice(std::string_view key,
+                                                   const std::vector<std::string>& options) const {
   const auto s = opt_string(key);
   if (!s) return s;
   if (std::find(options.begin(), options.end(), *s) != options.end()) return s;
   const std::string near = nearest(*s, options);
-  fail(key, fmt::format("unknown value{}; expected one of: {}", near.empty() ? "" : fmt::format(" (did you mean \"{}\"?)", near),
-                        join(options)));
+  fail(key, fmt::format("unknown value{}; expected one of: {}",
+                        near.empty() ? "" : fmt::format(" (did you mean \"{}\"?)", near), join(options)));
 }
 
 std::string TableReader::choice(std::string_view key, const std::vector<std::string>& options) const {
@@ -231,13 +247,14 @@ std::optional<Vec3> TableReader::opt_vec3(std::string_view key, std::string_view
   const auto* a = n->as_array();
   if (!a) bad_type(key, *n, exp);
   if (a->size() != 3)
-    throw InputError(fmt::format("{}: {} = {} has {} elements; expected {}", where(n->source()), key_path(key), show(*n), a->size(), exp));
+    throw InputError(fmt::format("{}: {} = {} has {} elements; expected {}", where(n->source()), key_path(key),
+                                 show(*n), a->size(), exp));
   Vec3 v;
   for (int k = 0; k < 3; ++k) {
     const auto x = as_real(*a->get(static_cast<std::size_t>(k)));
     if (!x || !std::isfinite(*x))
-      throw InputError(fmt::format("{}: {} = {}: element {} is not a finite number; expected {}", where(n->source()), key_path(key),
-                                   show(*n), k + 1, exp));
+      throw InputError(fmt::format("{}: {} = {}: element {} is not a finite number; expected {}", where(n->source()),
+                                   key_path(key), show(*n), k + 1, exp));
     v[k] = *x;
   }
   return v;
@@ -266,7 +283,8 @@ std::optional<TableReader> TableReader::opt_table(std::string_view key, std::vec
   const toml::node* n = t_.get(key);
   if (!n) return std::nullopt;
   const auto* t = n->as_table();
-  if (!t) bad_type(key, *n, "a table, e.g. " + std::string(key) + " = { " + (allowed.empty() ? "" : allowed[0]) + " = ... }");
+  if (!t)
+    bad_type(key, *n, "a table, e.g. " + std::string(key) + " = { " + (allowed.empty() ? "" : allowed[0]) + " = ... }");
   return TableReader(*t, key_path(key), std::move(allowed));
 }
 
@@ -281,8 +299,8 @@ int TableReader::at_most_one(const std::vector<std::string>& keys) const {
   for (std::size_t k = 0; k < keys.size(); ++k) {
     if (!t_.contains(keys[k])) continue;
     if (found >= 0)
-      fail(keys[k], fmt::format("'{}' and '{}' exclude each other; give only one of: {}", key_path(keys[static_cast<std::size_t>(found)]),
-                                key_path(keys[k]), join(keys)));
+      fail(keys[k], fmt::format("'{}' and '{}' exclude each other; give only one of: {}",
+                                key_path(keys[static_cast<std::size_t>(found)]), key_path(keys[k]), join(keys)));
     found = static_cast<int>(k);
   }
   return found;

@@ -19,7 +19,10 @@ E parse_enum(const std::string& s, const std::vector<std::string>& names, const 
 }
 }  // namespace
 
-const std::vector<std::string>& normal_names() { static const std::vector<std::string> v{"linear", "hertz"}; return v; }
+const std::vector<std::string>& normal_names() {
+  static const std::vector<std::string> v{"linear", "hertz"};
+  return v;
+}
 const std::vector<std::string>& damping_names() {
   static const std::vector<std::string> v{"none", "viscous", "tsuji", "edem"};
   return v;
@@ -28,7 +31,10 @@ const std::vector<std::string>& tangential_names() {
   static const std::vector<std::string> v{"linear", "mindlin"};
   return v;
 }
-const std::vector<std::string>& rolling_names() { static const std::vector<std::string> v{"none", "cdt", "epsd"}; return v; }
+const std::vector<std::string>& rolling_names() {
+  static const std::vector<std::string> v{"none", "cdt", "epsd"};
+  return v;
+}
 const std::vector<std::string>& preset_names() {
   static const std::vector<std::string> v{"hertz_mindlin", "linear"};
   return v;
@@ -56,10 +62,18 @@ ContactLawConfig ContactLawConfig::preset(const std::string& name) {
 void prepare_pair(const ContactLawConfig& cfg, state::PairParams& p) {
   const real_t expo = cfg.normal == NormalKind::hertz ? Hertz::exponent : LinearSpring::exponent;
   switch (cfg.damping) {
-    case DampingKind::none: p.gamma = 0; break;
-    case DampingKind::viscous: p.gamma = viscous_gamma(p.e_n); break;
-    case DampingKind::tsuji: p.gamma = tsuji_gamma(p.e_n, expo); break;
-    case DampingKind::edem: p.gamma = edem_gamma(p.e_n); break;
+    case DampingKind::none:
+      p.gamma = 0;
+      break;
+    case DampingKind::viscous:
+      p.gamma = viscous_gamma(p.e_n);
+      break;
+    case DampingKind::tsuji:
+      p.gamma = tsuji_gamma(p.e_n, expo);
+      break;
+    case DampingKind::edem:
+      p.gamma = edem_gamma(p.e_n);
+      break;
   }
 }
 

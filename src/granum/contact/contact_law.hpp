@@ -65,7 +65,7 @@ template <class Normal, class Tangential, class Rolling>
 struct Law {
   // Force and torques on a touching pair (g.delta > 0); h is updated. No exception, no allocation.
   GRANUM_INLINE static ContactForce evaluate(const ContactGeometry& g, const state::PairParams& p, ContactHistory& h,
-                               real_t dt) {
+                                             real_t dt) {
     const NormalResult nr = Normal::evaluate(g, p);
     const real_t v_n = dot(g.v_rel, g.n);
     const real_t f_n = nr.f_el - p.gamma * std::sqrt(g.m_eff * nr.s_n) * v_n;
@@ -90,14 +90,16 @@ template <class Fn>
 decltype(auto) dispatch(const ContactLawConfig& c, Fn&& fn) {
   auto with_rolling = [&]<class N, class T>() -> decltype(auto) {
     switch (c.rolling) {
-      case RollingKind::cdt: return fn.template operator()<Law<N, T, CdtRolling>>();
-      case RollingKind::epsd: return fn.template operator()<Law<N, T, EpsdRolling>>();
-      default: return fn.template operator()<Law<N, T, NoRolling>>();
+      case RollingKind::cdt:
+        return fn.template operator()<Law<N, T, CdtRolling>>();
+      case RollingKind::epsd:
+        return fn.template operator()<Law<N, T, EpsdRolling>>();
+      default:
+        return fn.template operator()<Law<N, T, NoRolling>>();
     }
   };
   auto with_tangential = [&]<class N>() -> decltype(auto) {
-    if (c.tangential == TangentialKind::mindlin)
-      return with_rolling.template operator()<N, MindlinTangential>();
+    if (c.tangential == TangentialKind::mindlin) return with_rolling.template operator()<N, MindlinTangential>();
     return with_rolling.template operator()<N, LinearTangential>();
   };
   if (c.normal == NormalKind::hertz) return with_tangential.template operator()<Hertz>();

@@ -12,20 +12,20 @@
 namespace granum::contact {
 
 struct ContactGeometry {
-  Vec3 n;              // unit normal from j to i
-  real_t delta = 0;    // overlap [m]
-  real_t r_eff = 0;    // R* [m]
-  real_t m_eff = 0;    // m* [kg]
-  real_t lever_i = 0;  // R_i' [m]
-  real_t lever_j = 0;  // R_j' [m]; 0 for a wall
-  real_t r_min = 0;    // min(R_i, R_j) [m], for a linear stiffness derived from E
-  real_t length = 0;   // R_i + R_j (wall: R_i) [m], same use
-  real_t inv_inertia_sum = 0;  // 1/I_i + 1/I_j [1/(kg m^2)]; rolling torque limiter
-  real_t m_i = 0, m_j = 0;     // masses [kg]; m_j = 0 stands for a wall (infinite)
-  real_t r_i = 0, r_j = 0;     // radii [m]
+  Vec3 n;                                       // unit normal from j to i
+  real_t delta = 0;                             // overlap [m]
+  real_t r_eff = 0;                             // R* [m]
+  real_t m_eff = 0;                             // m* [kg]
+  real_t lever_i = 0;                           // R_i' [m]
+  real_t lever_j = 0;                           // R_j' [m]; 0 for a wall
+  real_t r_min = 0;                             // min(R_i, R_j) [m], for a linear stiffness derived from E
+  real_t length = 0;                            // R_i + R_j (wall: R_i) [m], same use
+  real_t inv_inertia_sum = 0;                   // 1/I_i + 1/I_j [1/(kg m^2)]; rolling torque limiter
+  real_t m_i = 0, m_j = 0;                      // masses [kg]; m_j = 0 stands for a wall (infinite)
+  real_t r_i = 0, r_j = 0;                      // radii [m]
   real_t inv_inertia_i = 0, inv_inertia_j = 0;  // [1/(kg m^2)]
-  Vec3 v_rel;          // relative velocity of the contact point, i minus j [m/s]
-  Vec3 w_rel;          // omega_i - omega_j [rad/s]
+  Vec3 v_rel;                                   // relative velocity of the contact point, i minus j [m/s]
+  Vec3 w_rel;                                   // omega_i - omega_j [rad/s]
 };
 
 // History a contact keeps between steps, stored in the frame of the lower id (the partner sees
@@ -37,9 +37,9 @@ struct ContactHistory {
 
 // Result for one pair: the force on i (j receives -f), and the torque on each body.
 struct ContactForce {
-  Vec3 f;            // [N] on i
-  Vec3 t_i, t_j;     // [N m]
-  real_t f_n_el = 0; // elastic part of the normal force [N], >= 0
+  Vec3 f;             // [N] on i
+  Vec3 t_i, t_j;      // [N m]
+  real_t f_n_el = 0;  // elastic part of the normal force [N], >= 0
 };
 
 // What a normal model returns.
@@ -61,10 +61,9 @@ GRANUM_INLINE EffectiveRadiusMass effective_radius_mass(real_t r_i, real_t r_j, 
 
 // Geometry for particle-particle contact; d = x_i - x_j (minimum image), dist = |d| > 0, and rm
 // from effective_radius_mass() of the same pair.
-GRANUM_INLINE ContactGeometry pair_geometry(const Vec3& d, real_t dist, real_t r_i, real_t r_j,
-                                            EffectiveRadiusMass rm, real_t m_i, real_t m_j, real_t inv_inertia_i,
-                                            real_t inv_inertia_j, const Vec3& v_i, const Vec3& v_j, const Vec3& w_i,
-                                            const Vec3& w_j) {
+GRANUM_INLINE ContactGeometry pair_geometry(const Vec3& d, real_t dist, real_t r_i, real_t r_j, EffectiveRadiusMass rm,
+                                            real_t m_i, real_t m_j, real_t inv_inertia_i, real_t inv_inertia_j,
+                                            const Vec3& v_i, const Vec3& v_j, const Vec3& w_i, const Vec3& w_j) {
   ContactGeometry g;
   g.n = d * (1.0 / dist);
   g.delta = r_i + r_j - dist;
@@ -75,16 +74,20 @@ GRANUM_INLINE ContactGeometry pair_geometry(const Vec3& d, real_t dist, real_t r
   g.r_min = r_i < r_j ? r_i : r_j;
   g.length = r_i + r_j;
   g.inv_inertia_sum = inv_inertia_i + inv_inertia_j;
-  g.m_i = m_i; g.m_j = m_j; g.r_i = r_i; g.r_j = r_j;
-  g.inv_inertia_i = inv_inertia_i; g.inv_inertia_j = inv_inertia_j;
+  g.m_i = m_i;
+  g.m_j = m_j;
+  g.r_i = r_i;
+  g.r_j = r_j;
+  g.inv_inertia_i = inv_inertia_i;
+  g.inv_inertia_j = inv_inertia_j;
   g.v_rel = (v_i - v_j) - cross(g.lever_i * w_i + g.lever_j * w_j, g.n);
   g.w_rel = w_i - w_j;
   return g;
 }
 
 // The same, forming R* and m* here (tests, benchmarks, one-off evaluations).
-GRANUM_INLINE ContactGeometry pair_geometry(const Vec3& d, real_t dist, real_t r_i, real_t r_j, real_t m_i,
-                                            real_t m_j, real_t inv_inertia_i, real_t inv_inertia_j, const Vec3& v_i,
+GRANUM_INLINE ContactGeometry pair_geometry(const Vec3& d, real_t dist, real_t r_i, real_t r_j, real_t m_i, real_t m_j,
+                                            real_t inv_inertia_i, real_t inv_inertia_j, const Vec3& v_i,
                                             const Vec3& v_j, const Vec3& w_i, const Vec3& w_j) {
   return pair_geometry(d, dist, r_i, r_j, effective_radius_mass(r_i, r_j, m_i, m_j), m_i, m_j, inv_inertia_i,
                        inv_inertia_j, v_i, v_j, w_i, w_j);
@@ -93,7 +96,7 @@ GRANUM_INLINE ContactGeometry pair_geometry(const Vec3& d, real_t dist, real_t r
 // Geometry for a particle touching a wall; n points from the wall into the particle, delta > 0,
 // v_w is the wall's velocity at the contact point.
 GRANUM_INLINE ContactGeometry wall_geometry(const Vec3& n, real_t delta, real_t r_i, real_t m_i, real_t inv_inertia_i,
-                                     const Vec3& v_i, const Vec3& w_i, const Vec3& v_w) {
+                                            const Vec3& v_i, const Vec3& w_i, const Vec3& v_w) {
   ContactGeometry g;
   g.n = n;
   g.delta = delta;
@@ -104,7 +107,9 @@ GRANUM_INLINE ContactGeometry wall_geometry(const Vec3& n, real_t delta, real_t 
   g.r_min = r_i;
   g.length = r_i;
   g.inv_inertia_sum = inv_inertia_i;
-  g.m_i = m_i; g.r_i = r_i; g.inv_inertia_i = inv_inertia_i;
+  g.m_i = m_i;
+  g.r_i = r_i;
+  g.inv_inertia_i = inv_inertia_i;
   g.v_rel = (v_i - v_w) - cross(g.lever_i * w_i, n);
   g.w_rel = w_i;
   return g;

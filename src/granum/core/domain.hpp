@@ -20,8 +20,10 @@ struct Domain {
     for (int a = 0; a < 3; ++a) {
       if (!periodic[a]) continue;
       const real_t L = hi[a] - lo[a];
-      if (d[a] > 0.5 * L) d[a] -= L;
-      else if (d[a] < -0.5 * L) d[a] += L;
+      if (d[a] > 0.5 * L)
+        d[a] -= L;
+      else if (d[a] < -0.5 * L)
+        d[a] += L;
     }
     return d;
   }
@@ -32,8 +34,10 @@ struct Domain {
     for (int a = 0; a < 3; ++a) {
       if (!periodic[a]) continue;
       const real_t L = hi[a] - lo[a];
-      if (x[a] >= hi[a]) x[a] -= L;
-      else if (x[a] < lo[a]) x[a] += L;
+      if (x[a] >= hi[a])
+        x[a] -= L;
+      else if (x[a] < lo[a])
+        x[a] += L;
     }
   }
 };

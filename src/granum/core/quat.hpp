@@ -42,7 +42,10 @@ inline Quat rotate_by(const Quat& q, const Vec3& omega, real_t dt) {
   const real_t n2 = out.w * out.w + out.x * out.x + out.y * out.y + out.z * out.z;
   const real_t e = n2 - 1.0;
   const real_t inv = std::fabs(e) < 1e-9 ? 1.0 - 0.5 * e : 1.0 / std::sqrt(n2);
-  out.w *= inv; out.x *= inv; out.y *= inv; out.z *= inv;
+  out.w *= inv;
+  out.x *= inv;
+  out.y *= inv;
+  out.z *= inv;
   return out;
 }
 

@@ -7,7 +7,7 @@ namespace granum {
 
 using real_t = double;
 using index_t = std::int32_t;  // position in a store array; changes when arrays are reordered
-using ident_t = std::int64_t;     // global particle id; stable for the whole run, never reused
+using ident_t = std::int64_t;  // global particle id; stable for the whole run, never reused
 
 // Forces inlining of the small functions the contact loop is built from (measured: GCC otherwise
 // keeps them out of line in the instantiated loop, costing about a third of the step).

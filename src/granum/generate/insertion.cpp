@@ -1,8 +1,8 @@
 #include "granum/generate/insertion.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <array>
+#include <cmath>
 #include <unordered_map>
 
 #include "granum/core/rng.hpp"

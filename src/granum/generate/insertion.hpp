@@ -14,16 +14,16 @@ namespace granum::generate {
 
 struct Region {
   enum class Kind { box, cylinder } kind = Kind::box;
-  Vec3 lo{}, hi{};          // box [m]
-  Vec3 center{};            // cylinder: axis point at the bottom of the region [m] (axis along +z)
-  real_t radius = 0;        // cylinder radius [m]
-  real_t height = 0;        // cylinder height [m]
+  Vec3 lo{}, hi{};    // box [m]
+  Vec3 center{};      // cylinder: axis point at the bottom of the region [m] (axis along +z)
+  real_t radius = 0;  // cylinder radius [m]
+  real_t height = 0;  // cylinder height [m]
 };
 
 struct Placed {
-  std::vector<Vec3> x;                  // centres of the placed grains [m]
-  std::vector<real_t> diameter;         // their diameters [m]
-  std::vector<real_t> left_over;        // diameters that did not fit
+  std::vector<Vec3> x;            // centres of the placed grains [m]
+  std::vector<real_t> diameter;   // their diameters [m]
+  std::vector<real_t> left_over;  // diameters that did not fit
 };
 
 // gap: minimum clearance kept between grains and to the region boundary [m].

@@ -29,12 +29,11 @@ SizeDistribution SizeDistribution::uniform_number(real_t d_min, real_t d_max) {
   return s;
 }
 
-SizeDistribution SizeDistribution::uniform_volume(real_t d_min, real_t d_max) {
-  return mixture({{d_min, d_max, 1}});
-}
+SizeDistribution SizeDistribution::uniform_volume(real_t d_min, real_t d_max) { return mixture({{d_min, d_max, 1}}); }
 
 SizeDistribution SizeDistribution::sieve(const std::vector<real_t>& sizes, const std::vector<real_t>& passing) {
-  if (sizes.size() < 2 || sizes.size() != passing.size()) throw std::invalid_argument("a sieve curve needs >= 2 points");
+  if (sizes.size() < 2 || sizes.size() != passing.size())
+    throw std::invalid_argument("a sieve curve needs >= 2 points");
   for (std::size_t k = 1; k < sizes.size(); ++k)
     if (!(sizes[k] > sizes[k - 1]) || passing[k] < passing[k - 1])
       throw std::invalid_argument("sieve sizes must increase and passing fractions must not decrease");

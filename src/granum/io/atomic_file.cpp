@@ -1,9 +1,9 @@
 #include "granum/io/atomic_file.hpp"
 
+#include <unistd.h>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
-#include <unistd.h>
 
 namespace granum::io {
 

@@ -63,7 +63,11 @@ class Writer {
   void i32(std::int32_t v) { u32(static_cast<std::uint32_t>(v)); }
   void i64(std::int64_t v) { u64(static_cast<std::uint64_t>(v)); }
   void f64(double v) { u64(std::bit_cast<std::uint64_t>(v)); }
-  void vec(const Vec3& v) { f64(v.x); f64(v.y); f64(v.z); }
+  void vec(const Vec3& v) {
+    f64(v.x);
+    f64(v.y);
+    f64(v.z);
+  }
   void str(std::string_view s) {
     u64(s.size());
     buf.append(s);
@@ -82,7 +86,8 @@ class Reader {
   std::size_t pos() const { return pos_; }
   bool done() const { return pos_ == end_; }
   void need(std::size_t n) const {
-    if (n > left()) fail("section ends early: " + std::to_string(n) + " bytes needed, " + std::to_string(left()) + " left");
+    if (n > left())
+      fail("section ends early: " + std::to_string(n) + " bytes needed, " + std::to_string(left()) + " left");
   }
   void skip(std::size_t n) {
     need(n);
@@ -95,14 +100,16 @@ class Reader {
   std::uint32_t u32() {
     need(4);
     std::uint32_t v = 0;
-    for (int k = 0; k < 4; ++k) v |= static_cast<std::uint32_t>(static_cast<unsigned char>(d_[pos_ + static_cast<std::size_t>(k)])) << (8 * k);
+    for (int k = 0; k < 4; ++k)
+      v |= static_cast<std::uint32_t>(static_cast<unsigned char>(d_[pos_ + static_cast<std::size_t>(k)])) << (8 * k);
     pos_ += 4;
     return v;
   }
   std::uint64_t u64() {
     need(8);
     std::uint64_t v = 0;
-    for (int k = 0; k < 8; ++k) v |= static_cast<std::uint64_t>(static_cast<unsigned char>(d_[pos_ + static_cast<std::size_t>(k)])) << (8 * k);
+    for (int k = 0; k < 8; ++k)
+      v |= static_cast<std::uint64_t>(static_cast<unsigned char>(d_[pos_ + static_cast<std::size_t>(k)])) << (8 * k);
     pos_ += 8;
     return v;
   }
@@ -175,7 +182,8 @@ void write_motion(Writer& w, const walls::WallMotion& m) {
 walls::WallMotion read_motion(Reader& r) {
   walls::WallMotion m;
   const std::uint8_t kind = r.u8();
-  if (kind > static_cast<std::uint8_t>(walls::MotionKind::controlled)) r.fail("unknown wall motion kind " + std::to_string(kind));
+  if (kind > static_cast<std::uint8_t>(walls::MotionKind::controlled))
+    r.fail("unknown wall motion kind " + std::to_string(kind));
   m.kind = static_cast<walls::MotionKind>(kind);
   m.velocity = r.vec();
   const std::size_t n = r.count(32, "motion table rows");
@@ -319,7 +327,10 @@ void write_checkpoint(const std::filesystem::path& path, const sim::Simulation& 
       w.vec(p.x[k]);
       w.vec(p.v[k]);
       w.vec(p.omega[k]);
-      w.f64(p.q[k].w); w.f64(p.q[k].x); w.f64(p.q[k].y); w.f64(p.q[k].z);
+      w.f64(p.q[k].w);
+      w.f64(p.q[k].x);
+      w.f64(p.q[k].y);
+      w.f64(p.q[k].z);
       w.vec(p.force[k]);
       w.vec(p.torque[k]);
       w.i32(p.contacts[k]);
@@ -394,9 +405,7 @@ void restore_checkpoint(const std::filesystem::path& path, sim::Simulation& sim)
   const Parsed f = load(path);
   parse_meta(f);  // validates the section
   const std::string& where = f.where;
-  auto mismatch = [&](const std::string& what) {
-    throw FileFormatError(where + " does not match this case: " + what);
-  };
+  auto mismatch = [&](const std::string& what) { throw FileFormatError(where + " does not match this case: " + what); };
 
   // --- TIME
   Reader rt = section(f, "TIME");
@@ -413,7 +422,8 @@ void restore_checkpoint(const std::filesystem::path& path, sim::Simulation& sim)
   Reader rm = section(f, "MATS");
   const std::size_t nm = rm.count(8, "materials");
   if (nm != static_cast<std::size_t>(sim.materials().size()))
-    mismatch("the checkpoint has " + std::to_string(nm) + " materials, the case " + std::to_string(sim.materials().size()));
+    mismatch("the checkpoint has " + std::to_string(nm) + " materials, the case " +
+             std::to_string(sim.materials().size()));
   for (std::size_t k = 0; k < nm; ++k) {
     const std::string name = rm.str();
     if (name != sim.materials()[static_cast<int>(k)].name)
@@ -449,13 +459,17 @@ void restore_checkpoint(const std::filesystem::path& path, sim::Simulation& sim)
     g.init.x = rp.vec();
     g.init.v = rp.vec();
     g.init.omega = rp.vec();
-    g.q.w = rp.f64(); g.q.x = rp.f64(); g.q.y = rp.f64(); g.q.z = rp.f64();
+    g.q.w = rp.f64();
+    g.q.x = rp.f64();
+    g.q.y = rp.f64();
+    g.q.z = rp.f64();
     g.force = rp.vec();
     g.torque = rp.vec();
     g.contacts = rp.i32();
     if (g.init.id <= prev) rp.fail("particle ids are not increasing (id " + std::to_string(g.init.id) + ")");
     prev = g.init.id;
-    if (!(g.init.radius > 0) || !std::isfinite(g.init.radius)) rp.fail("particle " + std::to_string(g.init.id) + " has an invalid radius");
+    if (!(g.init.radius > 0) || !std::isfinite(g.init.radius))
+      rp.fail("particle " + std::to_string(g.init.id) + " has an invalid radius");
     if (g.init.material < 0 || static_cast<std::size_t>(g.init.material) >= nm)
       rp.fail("particle " + std::to_string(g.init.id) + " has material index " + std::to_string(g.init.material) +
               " of " + std::to_string(nm));
@@ -476,7 +490,8 @@ void restore_checkpoint(const std::filesystem::path& path, sim::Simulation& sim)
     walls::Wall& w = ws[k];
     w.name = rw.str();
     const std::uint8_t kind = rw.u8();
-    if (kind > static_cast<std::uint8_t>(walls::WallKind::cylinder)) rw.fail("unknown wall kind " + std::to_string(kind));
+    if (kind > static_cast<std::uint8_t>(walls::WallKind::cylinder))
+      rw.fail("unknown wall kind " + std::to_string(kind));
     w.kind = static_cast<walls::WallKind>(kind);
     w.material = rw.i32();
     w.point = rw.vec();
@@ -495,7 +510,8 @@ void restore_checkpoint(const std::filesystem::path& path, sim::Simulation& sim)
                "' in the case (walls must be the same, in the same order)");
     if (w.kind != c.kind || w.material != c.material)
       mismatch("wall '" + w.name + "' has another kind or material in the case");
-    if (!isfinite(w.point) || !isfinite(w.velocity) || !isfinite(w.displacement)) rw.fail("wall '" + w.name + "' has a non-finite value");
+    if (!isfinite(w.point) || !isfinite(w.velocity) || !isfinite(w.displacement))
+      rw.fail("wall '" + w.name + "' has a non-finite value");
   }
   finish(rw);
 

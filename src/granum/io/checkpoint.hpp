@@ -17,9 +17,9 @@
 namespace granum::io {
 
 struct CheckpointMeta {
-  std::string case_path;                   // as given on the command line
-  std::string case_text;                   // the case file's text at the start of the run
-  std::vector<std::string> overrides;      // --set key=value, in order
+  std::string case_path;               // as given on the command line
+  std::string case_text;               // the case file's text at the start of the run
+  std::vector<std::string> overrides;  // --set key=value, in order
   std::uint64_t seed = 0;
   std::vector<std::uint8_t> runner_state;  // opaque to the engine
 };

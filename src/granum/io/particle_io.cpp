@@ -28,7 +28,7 @@ std::string trim(std::string_view s) {
 // A field of a line, with where it came from.
 struct Field {
   std::string text;
-  int column = 0;  // 1-based field number
+  int column = 0;     // 1-based field number
   int character = 0;  // 1-based character position
 };
 
@@ -148,14 +148,17 @@ std::vector<ImportedParticle> read_particles_csv(const std::filesystem::path& pa
     head = split_csv(line);
     break;
   }
-  if (head.empty()) throw InputError(path.string() + ": no header line; expected id,radius,material,x,y,z,vx,vy,vz[,wx,wy,wz]");
+  if (head.empty())
+    throw InputError(path.string() + ": no header line; expected id,radius,material,x,y,z,vx,vy,vz[,wx,wy,wz]");
   const int head_line = src.line();
-  static const std::vector<std::string> known{"id", "radius", "material", "x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz"};
+  static const std::vector<std::string> known{"id", "radius", "material", "x",  "y",  "z",
+                                              "vx", "vy",     "vz",       "wx", "wy", "wz"};
   std::map<std::string, int> col;  // key -> field index
   for (std::size_t k = 0; k < head.size(); ++k) {
     const std::string key = column_key(head[k].text);
     if (std::find(known.begin(), known.end(), key) == known.end())
-      src.fail(head_line, head[k], "header", "is not a known column; expected id, radius, material, x, y, z, vx, vy, vz, wx, wy, wz");
+      src.fail(head_line, head[k], "header",
+               "is not a known column; expected id, radius, material, x, y, z, vx, vy, vz, wx, wy, wz");
     if (!col.emplace(key, static_cast<int>(k)).second) src.fail(head_line, head[k], "header", "appears twice");
   }
   for (const char* need : {"id", "radius", "material", "x", "y", "z"})
@@ -167,15 +170,17 @@ std::vector<ImportedParticle> read_particles_csv(const std::filesystem::path& pa
     if (t.empty() || t[0] == '#') continue;
     const int ln = src.line();
     const auto f = split_csv(line);
-    if (f.size() != head.size())
-      src.fail_line(ln, fmt::format("{} columns, the header has {}", f.size(), head.size()));
+    if (f.size() != head.size()) src.fail_line(ln, fmt::format("{} columns, the header has {}", f.size(), head.size()));
     ImportedParticle p;
     p.line = ln;
     auto field = [&](const char* key) -> const Field* {
       auto it = col.find(key);
       return it == col.end() ? nullptr : &f[static_cast<std::size_t>(it->second)];
     };
-    auto real_of = [&](const char* key) { const Field* fl = field(key); return fl ? src.real(ln, *fl, key) : 0.0; };
+    auto real_of = [&](const char* key) {
+      const Field* fl = field(key);
+      return fl ? src.real(ln, *fl, key) : 0.0;
+    };
     p.init.id = src.integer(ln, *field("id"), "id");
     if (p.init.id < -1) src.fail(ln, *field("id"), "id", "must be >= 0, or -1 to let granum assign one");
     p.init.radius = real_of("radius");
@@ -199,7 +204,8 @@ std::vector<ImportedParticle> read_liggghts_dump(const std::filesystem::path& pa
   while (src.next(line)) {
     if (trim(line).rfind("ITEM: TIMESTEP", 0) != 0) {
       if (!any && !trim(line).empty())
-        src.fail_line(src.line(), "expected 'ITEM: TIMESTEP' (a LIGGGHTS/LAMMPS text dump), found '" + trim(line) + "'");
+        src.fail_line(src.line(),
+                      "expected 'ITEM: TIMESTEP' (a LIGGGHTS/LAMMPS text dump), found '" + trim(line) + "'");
       continue;
     }
     any = true;
@@ -216,7 +222,8 @@ std::vector<ImportedParticle> read_liggghts_dump(const std::filesystem::path& pa
       src.fail_line(src.line(), "expected 'ITEM: BOX BOUNDS'");
     for (int a = 0; a < 3; ++a)
       if (!src.next(line)) src.fail_line(src.line(), "file ends inside BOX BOUNDS");
-    if (!src.next(line) || trim(line).rfind("ITEM: ATOMS", 0) != 0) src.fail_line(src.line(), "expected 'ITEM: ATOMS ...'");
+    if (!src.next(line) || trim(line).rfind("ITEM: ATOMS", 0) != 0)
+      src.fail_line(src.line(), "expected 'ITEM: ATOMS ...'");
     const int head_line = src.line();
     auto cols = split_ws(trim(line).substr(std::string("ITEM: ATOMS").size()));
     std::map<std::string, std::size_t> col;
@@ -229,9 +236,9 @@ std::vector<ImportedParticle> read_liggghts_dump(const std::filesystem::path& pa
       return -1;
     };
     const std::ptrdiff_t c_id = find({"id"}), c_type = find({"type"}), c_x = find({"x", "xu"}), c_y = find({"y", "yu"}),
-                         c_z = find({"z", "zu"}), c_r = find({"radius"}), c_d = find({"diameter"}),
-                         c_vx = find({"vx"}), c_vy = find({"vy"}), c_vz = find({"vz"}), c_wx = find({"omegax"}),
-                         c_wy = find({"omegay"}), c_wz = find({"omegaz"});
+                         c_z = find({"z", "zu"}), c_r = find({"radius"}), c_d = find({"diameter"}), c_vx = find({"vx"}),
+                         c_vy = find({"vy"}), c_vz = find({"vz"}), c_wx = find({"omegax"}), c_wy = find({"omegay"}),
+                         c_wz = find({"omegaz"});
     for (auto [c, nm] : {std::pair{c_id, "id"}, {c_type, "type"}, {c_x, "x"}, {c_y, "y"}, {c_z, "z"}})
       if (c < 0) src.fail_line(head_line, fmt::format("the ATOMS line has no column '{}'", nm));
     if (c_r < 0 && c_d < 0) src.fail_line(head_line, "the ATOMS line has neither 'radius' nor 'diameter'");
@@ -240,9 +247,12 @@ std::vector<ImportedParticle> read_liggghts_dump(const std::filesystem::path& pa
       if (!src.next(line)) src.fail_line(src.line(), fmt::format("file ends after {} of {} atoms", k, n));
       const int ln = src.line();
       const auto f = split_ws(line);
-      if (f.size() != cols.size()) src.fail_line(ln, fmt::format("{} columns, the ATOMS line has {}", f.size(), cols.size()));
+      if (f.size() != cols.size())
+        src.fail_line(ln, fmt::format("{} columns, the ATOMS line has {}", f.size(), cols.size()));
       auto at = [&](std::ptrdiff_t c) -> const Field& { return f[static_cast<std::size_t>(c)]; };
-      auto real_at = [&](std::ptrdiff_t c) { return c < 0 ? 0.0 : src.real(ln, at(c), cols[static_cast<std::size_t>(c)].text); };
+      auto real_at = [&](std::ptrdiff_t c) {
+        return c < 0 ? 0.0 : src.real(ln, at(c), cols[static_cast<std::size_t>(c)].text);
+      };
       ImportedParticle p;
       p.line = ln;
       const std::int64_t id = src.integer(ln, at(c_id), "id");
@@ -252,7 +262,8 @@ std::vector<ImportedParticle> read_liggghts_dump(const std::filesystem::path& pa
       if (type < 1 || type > 1000000) src.fail(ln, at(c_type), "type", "must be >= 1");
       p.init.material = static_cast<int>(type - 1);
       p.init.radius = c_r >= 0 ? real_at(c_r) : 0.5 * real_at(c_d);
-      if (!(p.init.radius > 0)) src.fail(ln, at(c_r >= 0 ? c_r : c_d), c_r >= 0 ? "radius" : "diameter", "must be > 0 [m]");
+      if (!(p.init.radius > 0))
+        src.fail(ln, at(c_r >= 0 ? c_r : c_d), c_r >= 0 ? "radius" : "diameter", "must be > 0 [m]");
       p.init.x = {real_at(c_x), real_at(c_y), real_at(c_z)};
       p.init.v = {real_at(c_vx), real_at(c_vy), real_at(c_vz)};
       p.init.omega = {real_at(c_wx), real_at(c_wy), real_at(c_wz)};
@@ -306,8 +317,10 @@ std::string check_imported(const std::vector<ImportedParticle>& ps, const Domain
     const real_t r = ps[k].init.radius;
     bool out = false;
     for (int a = 0; a < 3; ++a) {
-      if (box.periodic[a]) out |= x[a] < box.lo[a] || x[a] >= box.hi[a];
-      else out |= x[a] - r < box.lo[a] || x[a] + r > box.hi[a];
+      if (box.periodic[a])
+        out |= x[a] < box.lo[a] || x[a] >= box.hi[a];
+      else
+        out |= x[a] - r < box.lo[a] || x[a] + r > box.hi[a];
     }
     if (out) outside.push_back(k);
   }
@@ -340,9 +353,9 @@ void write_particles_csv(const std::filesystem::path& path, const sim::Simulatio
   std::string s = "id,radius,material,x,y,z,vx,vy,vz,wx,wy,wz\n";
   for (index_t slot : p.by_id()) {
     const auto k = static_cast<std::size_t>(slot);
-    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", p.id[k], g(p.radius[k]), sim.materials()[p.material[k]].name,
-                     g(p.x[k].x), g(p.x[k].y), g(p.x[k].z), g(p.v[k].x), g(p.v[k].y), g(p.v[k].z), g(p.omega[k].x),
-                     g(p.omega[k].y), g(p.omega[k].z));
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", p.id[k], g(p.radius[k]),
+                     sim.materials()[p.material[k]].name, g(p.x[k].x), g(p.x[k].y), g(p.x[k].z), g(p.v[k].x),
+                     g(p.v[k].y), g(p.v[k].z), g(p.omega[k].x), g(p.omega[k].y), g(p.omega[k].z));
   }
   write_atomically(path, s);
 }

@@ -20,11 +20,24 @@ namespace {
 
 constexpr int kSegments = 48;
 
-template <class T> constexpr const char* vtk_type();
-template <> constexpr const char* vtk_type<double>() { return "Float64"; }
-template <> constexpr const char* vtk_type<std::int64_t>() { return "Int64"; }
-template <> constexpr const char* vtk_type<std::int32_t>() { return "Int32"; }
-template <> constexpr const char* vtk_type<std::uint8_t>() { return "UInt8"; }
+template <class T>
+constexpr const char* vtk_type();
+template <>
+constexpr const char* vtk_type<double>() {
+  return "Float64";
+}
+template <>
+constexpr const char* vtk_type<std::int64_t>() {
+  return "Int64";
+}
+template <>
+constexpr const char* vtk_type<std::int32_t>() {
+  return "Int32";
+}
+template <>
+constexpr const char* vtk_type<std::uint8_t>() {
+  return "UInt8";
+}
 
 const char* byte_order() { return std::endian::native == std::endian::little ? "LittleEndian" : "BigEndian"; }
 
@@ -60,8 +73,10 @@ class Doc {
     std::string body;
     for (std::size_t k = 0; k < v.size(); ++k) {
       if (k % per_line == 0) body.append(static_cast<std::size_t>(2 * indent + 2), ' ');
-      if constexpr (std::is_same_v<T, std::uint8_t>) body += fmt::format("{}", static_cast<int>(v[k]));
-      else body += fmt::format("{}", v[k]);
+      if constexpr (std::is_same_v<T, std::uint8_t>)
+        body += fmt::format("{}", static_cast<int>(v[k]));
+      else
+        body += fmt::format("{}", v[k]);
       body.push_back((k + 1) % per_line == 0 || k + 1 == v.size() ? '\n' : ' ');
     }
     xml += body;

@@ -17,16 +17,16 @@ namespace granum::measure {
 
 struct OedometerCell {
   int top = -1, bottom = -1, side = -1;  // wall indices; side -1 for none
-  real_t area = 0;                        // plate area A [m^2]
-  real_t side_radius = 0;                 // R of a cylindrical side wall [m]; 0: use side_perimeter
-  real_t side_perimeter = 0;              // perimeter of a non-circular side [m]
+  real_t area = 0;                       // plate area A [m^2]
+  real_t side_radius = 0;                // R of a cylindrical side wall [m]; 0: use side_perimeter
+  real_t side_perimeter = 0;             // perimeter of a non-circular side [m]
 };
 
 struct OedometerState {
   real_t height = 0, grain_volume = 0, void_ratio = 0, porosity = 0, solid_fraction = 0;
   real_t p_top = 0, p_bottom = 0, sigma_z = 0, sigma_r = 0, k0 = 0;
   real_t f_top = 0, f_bottom = 0, f_side_normal = 0, f_side_z = 0;  // [N]
-  real_t weight = 0;                                                  // grains' weight [N]
+  real_t weight = 0;                                                // grains' weight [N]
 };
 
 OedometerState measure_oedometer(const sim::Simulation& s, const OedometerCell& c);

@@ -11,8 +11,8 @@
 namespace granum::measure {
 
 struct WallLoad {
-  real_t normal = 0;      // N_w [N]
-  Vec3 total{};           // force of the grains on the wall [N]
+  real_t normal = 0;  // N_w [N]
+  Vec3 total{};       // force of the grains on the wall [N]
   int contacts = 0;
 };
 

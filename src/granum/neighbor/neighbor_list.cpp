@@ -29,9 +29,9 @@ void CellList::bin(const state::ParticleStore& p, const Domain& d, real_t skin) 
       if (d.periodic[a]) {
         const real_t L = d.length(a);
         if (L < 2 * edge)
-          throw std::runtime_error("periodic box length " + std::to_string(L) + " m along axis " +
-                                   std::to_string(a) + " is shorter than twice the interaction range " +
-                                   std::to_string(edge) + " m (2 R_max + skin)");
+          throw std::runtime_error("periodic box length " + std::to_string(L) + " m along axis " + std::to_string(a) +
+                                   " is shorter than twice the interaction range " + std::to_string(edge) +
+                                   " m (2 R_max + skin)");
         nc_[a] = std::max(1, static_cast<int>(std::floor(L / edge)));
         edge_[a] = L / nc_[a];
         origin_[a] = d.lo[a];
@@ -57,10 +57,12 @@ void CellList::bin(const state::ParticleStore& p, const Domain& d, real_t skin) 
     cell_of_particle_[k] = c;
     ++cell_start_[static_cast<std::size_t>(c) + 1];
   }
-  for (int c = 0; c < ncell; ++c) cell_start_[static_cast<std::size_t>(c) + 1] += cell_start_[static_cast<std::size_t>(c)];
+  for (int c = 0; c < ncell; ++c)
+    cell_start_[static_cast<std::size_t>(c) + 1] += cell_start_[static_cast<std::size_t>(c)];
   cell_items_.resize(n);
   std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t k = 0; k < n; ++k) cell_items_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of_particle_[k])]++)] = static_cast<int>(k);
+  for (std::size_t k = 0; k < n; ++k)
+    cell_items_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of_particle_[k])]++)] = static_cast<int>(k);
 }
 
 int CellList::cell_of(const Vec3& x) const {
@@ -93,8 +95,10 @@ void CellList::build(const state::ParticleStore& p, const Domain& d, real_t skin
     int m = 0;
     for (int dc = -1; dc <= 1; ++dc) {
       int k = c + dc;
-      if (periodic_[a]) k = (k + nc_[a]) % nc_[a];
-      else if (k < 0 || k >= nc_[a]) continue;
+      if (periodic_[a])
+        k = (k + nc_[a]) % nc_[a];
+      else if (k < 0 || k >= nc_[a])
+        continue;
       bool seen = false;
       for (int t = 0; t < m; ++t) seen |= list[t] == k;
       if (!seen) list[m++] = k;
@@ -111,7 +115,7 @@ void CellList::build(const state::ParticleStore& p, const Domain& d, real_t skin
       out.i.resize(static_cast<std::size_t>(offset_[n]));
       out.j.resize(static_cast<std::size_t>(offset_[n]));
     }
-#pragma omp parallel for schedule(dynamic, 256) if(static_cast<long>(n) >= parallel_min_)
+#pragma omp parallel for schedule(dynamic, 256) if (n >= parallel_min_)
     for (std::size_t ii = 0; ii < n; ++ii) {
       const Vec3 xi = p.x[ii];
       const real_t ri = p.radius[ii];
@@ -126,7 +130,8 @@ void CellList::build(const state::ParticleStore& p, const Domain& d, real_t skin
         for (int ay = 0; ay < my; ++ay)
           for (int ax = 0; ax < mx; ++ax) {
             const int cc = (oz[az] * nc_[1] + oy[ay]) * nc_[0] + ox[ax];
-            for (int s = cell_start_[static_cast<std::size_t>(cc)]; s < cell_start_[static_cast<std::size_t>(cc) + 1]; ++s) {
+            for (int s = cell_start_[static_cast<std::size_t>(cc)]; s < cell_start_[static_cast<std::size_t>(cc) + 1];
+                 ++s) {
               const int jj = cell_items_[static_cast<std::size_t>(s)];
               if (p.id[static_cast<std::size_t>(jj)] <= idi) continue;
               const Vec3 dx = d.separation(xi, p.x[static_cast<std::size_t>(jj)]);
@@ -146,13 +151,16 @@ void CellList::build(const state::ParticleStore& p, const Domain& d, real_t skin
         count_[ii] = cnt;
       } else {
         auto b = out.j.begin() + offset_[ii], e = out.j.begin() + offset_[ii + 1];
-        std::sort(b, e, [&](index_t a, index_t bb) { return p.id[static_cast<std::size_t>(a)] < p.id[static_cast<std::size_t>(bb)]; });
+        std::sort(b, e, [&](index_t a, index_t bb) {
+          return p.id[static_cast<std::size_t>(a)] < p.id[static_cast<std::size_t>(bb)];
+        });
       }
     }
   }
 }
 
-std::vector<std::pair<ident_t, ident_t>> brute_force_pairs(const state::ParticleStore& p, const Domain& d, real_t skin) {
+std::vector<std::pair<ident_t, ident_t>> brute_force_pairs(const state::ParticleStore& p, const Domain& d,
+                                                           real_t skin) {
   std::vector<std::pair<ident_t, ident_t>> out;
   const std::size_t n = p.n_owned();
   for (std::size_t a = 0; a < n; ++a)

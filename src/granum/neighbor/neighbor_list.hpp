@@ -32,13 +32,13 @@ class CellList {
   std::vector<index_t> cell_order(const state::ParticleStore& p, const Domain& d, real_t skin);
 
   int cells() const { return static_cast<int>(cell_start_.size()) - 1; }
-  void set_parallel_min(long n) { parallel_min_ = n; }  // see SimulationConfig::parallel_min
+  void set_parallel_min(std::size_t n) { parallel_min_ = n; }  // see SimulationConfig::parallel_min
 
  private:
   void bin(const state::ParticleStore& p, const Domain& d, real_t skin);
   int cell_of(const Vec3& x) const;
 
-  long parallel_min_ = 4096;
+  std::size_t parallel_min_ = 4096;
   Vec3 origin_{};
   real_t edge_[3] = {1, 1, 1};
   int nc_[3] = {1, 1, 1};

@@ -16,9 +16,9 @@ namespace granum::protocol {
 
 struct PressureServoConfig {
   int wall = -1;
-  real_t area = 0;        // A [m^2]
-  real_t alpha = 0.5;     // [-], in (0, 1)
-  real_t v_max = 0.01;    // [m/s]
+  real_t area = 0;      // A [m^2]
+  real_t alpha = 0.5;   // [-], in (0, 1)
+  real_t v_max = 0.01;  // [m/s]
 };
 
 class PressureServo {

@@ -47,8 +47,10 @@ void Simulation::rebuild() {
     for (std::size_t r = 0; r < wc_.size(); ++r)
       if (wc_.touching[r]) old_w.push_back({wc_.id[r], wc_.w[r], wc_.hist[r]});
   }
-  std::sort(old.begin(), old.end(), [](const PairKey& x, const PairKey& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
-  std::sort(old_w.begin(), old_w.end(), [](const WallKey& x, const WallKey& y) { return x.a != y.a ? x.a < y.a : x.w < y.w; });
+  std::sort(old.begin(), old.end(),
+            [](const PairKey& x, const PairKey& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
+  std::sort(old_w.begin(), old_w.end(),
+            [](const WallKey& x, const WallKey& y) { return x.a != y.a ? x.a < y.a : x.w < y.w; });
 
   if (cfg_.reorder_every > 0 && diag_.rebuilds % cfg_.reorder_every == 0 && n > 0)
     p_.permute(cells_.cell_order(p_, cfg_.domain, skin_));
@@ -56,15 +58,16 @@ void Simulation::rebuild() {
   cells_.build(p_, cfg_.domain, skin_, candidates_);
   const std::size_t m = candidates_.size();
   pc_.resize(m);
-#pragma omp parallel for schedule(static) if(static_cast<long>(m) >= cfg_.parallel_min)
+#pragma omp parallel for schedule(static) if (m >= cfg_.parallel_min)
   for (std::size_t r = 0; r < m; ++r) {
     const index_t i = candidates_.i[r], j = candidates_.j[r];
     pc_.i[r] = i;
     pc_.j[r] = j;
     pc_.id_i[r] = p_.id[static_cast<std::size_t>(i)];
     pc_.id_j[r] = p_.id[static_cast<std::size_t>(j)];
-    pc_.rm[r] = contact::effective_radius_mass(p_.radius[static_cast<std::size_t>(i)], p_.radius[static_cast<std::size_t>(j)],
-                                               p_.mass[static_cast<std::size_t>(i)], p_.mass[static_cast<std::size_t>(j)]);
+    pc_.rm[r] =
+        contact::effective_radius_mass(p_.radius[static_cast<std::size_t>(i)], p_.radius[static_cast<std::size_t>(j)],
+                                       p_.mass[static_cast<std::size_t>(i)], p_.mass[static_cast<std::size_t>(j)]);
     auto it = std::lower_bound(old.begin(), old.end(), std::pair{pc_.id_i[r], pc_.id_j[r]},
                                [](const PairKey& k, const std::pair<ident_t, ident_t>& v) {
                                  return k.a != v.first ? k.a < v.first : k.b < v.second;
@@ -89,11 +92,13 @@ void Simulation::rebuild() {
   {
     std::vector<std::int64_t> fill(pc_.start.begin(), pc_.start.end() - 1);
     for (std::size_t r = 0; r < m; ++r) {
-      pc_.refs[static_cast<std::size_t>(fill[static_cast<std::size_t>(pc_.i[r])]++)] = static_cast<std::int64_t>(r << 1);
-      pc_.refs[static_cast<std::size_t>(fill[static_cast<std::size_t>(pc_.j[r])]++)] = static_cast<std::int64_t>((r << 1) | 1);
+      pc_.refs[static_cast<std::size_t>(fill[static_cast<std::size_t>(pc_.i[r])]++)] =
+          static_cast<std::int64_t>(r << 1);
+      pc_.refs[static_cast<std::size_t>(fill[static_cast<std::size_t>(pc_.j[r])]++)] =
+          static_cast<std::int64_t>((r << 1) | 1);
     }
   }
-#pragma omp parallel for schedule(dynamic, 512) if(static_cast<long>(n) >= cfg_.parallel_min)
+#pragma omp parallel for schedule(dynamic, 512) if (n >= cfg_.parallel_min)
   for (std::size_t k = 0; k < n; ++k) {
     auto partner = [&](std::int64_t ref) {
       const std::size_t r = static_cast<std::size_t>(ref >> 1);
@@ -107,20 +112,23 @@ void Simulation::rebuild() {
   const std::size_t nw = walls_.size();
   wc_.start.assign(n + 1, 0);
   std::vector<std::uint64_t> mask(n, 0);  // up to 64 walls per grain row block
-#pragma omp parallel for schedule(static) if(static_cast<long>(n) >= cfg_.parallel_min)
+#pragma omp parallel for schedule(static) if (n >= cfg_.parallel_min)
   for (std::size_t k = 0; k < n; ++k) {
     std::uint64_t bits = 0;
     int cnt = 0;
     for (std::size_t w = 0; w < nw && w < 64; ++w) {
       Vec3 nrm;
-      if (walls_[w].gap(p_.x[k], p_.radius[k], nrm) < skin_) { bits |= (1ULL << w); ++cnt; }
+      if (walls_[w].gap(p_.x[k], p_.radius[k], nrm) < skin_) {
+        bits |= (1ULL << w);
+        ++cnt;
+      }
     }
     mask[k] = bits;
     wc_.start[k + 1] = cnt;
   }
   for (std::size_t k = 0; k < n; ++k) wc_.start[k + 1] += wc_.start[k];
   wc_.resize(static_cast<std::size_t>(wc_.start[n]));
-#pragma omp parallel for schedule(static) if(static_cast<long>(n) >= cfg_.parallel_min)
+#pragma omp parallel for schedule(static) if (n >= cfg_.parallel_min)
   for (std::size_t k = 0; k < n; ++k) {
     std::size_t r = static_cast<std::size_t>(wc_.start[k]);
     for (std::size_t w = 0; w < nw && w < 64; ++w) {
@@ -160,7 +168,7 @@ void Simulation::pair_forces() {
   const Domain dom = cfg_.domain;
   real_t max_ratio = 0;
   contact::dispatch(cfg_.law, [&]<class Law>() {
-#pragma omp parallel for schedule(static) reduction(max : max_ratio) if(static_cast<long>(m) >= cfg_.parallel_min)
+#pragma omp parallel for schedule(static) reduction(max : max_ratio) if (m >= cfg_.parallel_min)
     for (std::size_t r = 0; r < m; ++r) {
       const auto i = static_cast<std::size_t>(pc_.i[r]), j = static_cast<std::size_t>(pc_.j[r]);
       const Vec3 d = dom.separation(p_.x[j], p_.x[i]);  // x_i - x_j
@@ -178,9 +186,9 @@ void Simulation::pair_forces() {
         }
         continue;
       }
-      const contact::ContactGeometry g = contact::pair_geometry(
-          d, std::sqrt(dist2), p_.radius[i], p_.radius[j], pc_.rm[r], p_.mass[i], p_.mass[j], p_.inv_inertia[i],
-          p_.inv_inertia[j], p_.v[i], p_.v[j], p_.omega[i], p_.omega[j]);
+      const contact::ContactGeometry g =
+          contact::pair_geometry(d, std::sqrt(dist2), p_.radius[i], p_.radius[j], pc_.rm[r], p_.mass[i], p_.mass[j],
+                                 p_.inv_inertia[i], p_.inv_inertia[j], p_.v[i], p_.v[j], p_.omega[i], p_.omega[j]);
       const auto& pp = pairs_[static_cast<std::size_t>(p_.material[i] * nm + p_.material[j])];
       const contact::ContactForce cf = Law::evaluate(g, pp, pc_.hist[r], dt);
       pc_.touching[r] = 1;
@@ -202,7 +210,7 @@ void Simulation::wall_forces() {
   const real_t dt = cfg_.dt;
   real_t max_ratio = diag_.max_overlap_ratio;
   contact::dispatch(cfg_.law, [&]<class Law>() {
-#pragma omp parallel for schedule(static) reduction(max : max_ratio) if(static_cast<long>(m) >= cfg_.parallel_min)
+#pragma omp parallel for schedule(static) reduction(max : max_ratio) if (m >= cfg_.parallel_min)
     for (std::size_t r = 0; r < m; ++r) {
       const auto k = static_cast<std::size_t>(wc_.p[r]);
       const auto& wall = walls_[static_cast<std::size_t>(wc_.w[r])];
@@ -261,7 +269,9 @@ void Simulation::gather(bool kick) {
   const real_t h = 0.5 * cfg_.dt;
   real_t vmax2 = 0;
   int bad = 0;
-#pragma omp parallel for schedule(static) reduction(max : vmax2) reduction(| : bad) if(static_cast<long>(n) >= cfg_.parallel_min)
+  // clang-format off
+#pragma omp parallel for schedule(static) reduction(max : vmax2) reduction(| : bad) if (n >= cfg_.parallel_min)
+  // clang-format on
   for (std::size_t k = 0; k < n; ++k) {
     Vec3 f = p_.mass[k] * g, t{};
     int c = 0;

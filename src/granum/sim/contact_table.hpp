@@ -19,15 +19,15 @@
 namespace granum::sim {
 
 struct PairContacts {
-  std::vector<index_t> i, j;   // slots; id_i < id_j
+  std::vector<index_t> i, j;  // slots; id_i < id_j
   std::vector<ident_t> id_i, id_j;
   std::vector<contact::ContactHistory> hist;
   // R* and m* of the pair, formed at the rebuild (contact::effective_radius_mass): they change
   // only when a radius or mass does, which needs a rebuild anyway. Saves a division per row.
   std::vector<contact::EffectiveRadiusMass> rm;
-  std::vector<Vec3> f, t_i, t_j;       // force on i [N], torques [N m]
-  std::vector<real_t> overlap;         // [m], 0 when apart
-  std::vector<real_t> f_n;             // elastic normal force [N]
+  std::vector<Vec3> f, t_i, t_j;  // force on i [N], torques [N m]
+  std::vector<real_t> overlap;    // [m], 0 when apart
+  std::vector<real_t> f_n;        // elastic normal force [N]
   std::vector<std::uint8_t> touching;
   // Gather lists: rows of slot s are refs[start[s] .. start[s+1]), each (row << 1 | is_j).
   std::vector<std::int64_t> start;
@@ -35,27 +35,44 @@ struct PairContacts {
 
   std::size_t size() const { return i.size(); }
   void resize(std::size_t n) {
-    i.resize(n); j.resize(n); id_i.resize(n); id_j.resize(n); hist.assign(n, {}); rm.resize(n);
-    f.assign(n, {}); t_i.assign(n, {}); t_j.assign(n, {}); overlap.assign(n, 0); f_n.assign(n, 0);
+    i.resize(n);
+    j.resize(n);
+    id_i.resize(n);
+    id_j.resize(n);
+    hist.assign(n, {});
+    rm.resize(n);
+    f.assign(n, {});
+    t_i.assign(n, {});
+    t_j.assign(n, {});
+    overlap.assign(n, 0);
+    f_n.assign(n, 0);
     touching.assign(n, 0);
   }
 };
 
 struct WallContacts {
-  std::vector<index_t> p;      // slot
-  std::vector<int> w;          // wall index
+  std::vector<index_t> p;  // slot
+  std::vector<int> w;      // wall index
   std::vector<ident_t> id;
   std::vector<contact::ContactHistory> hist;
   std::vector<Vec3> f, t, x_c;  // force and torque on the grain [N], [N m]; contact point [m]
   std::vector<real_t> overlap, f_n;
   std::vector<std::uint8_t> touching;
-  std::vector<std::int64_t> start;  // rows of slot s: start[s] .. start[s+1]
+  std::vector<std::int64_t> start;       // rows of slot s: start[s] .. start[s+1]
   std::vector<std::int64_t> by_wall_id;  // rows sorted by (wall, id): the wall-force sum order
 
   std::size_t size() const { return p.size(); }
   void resize(std::size_t n) {
-    p.resize(n); w.resize(n); id.resize(n); hist.assign(n, {}); f.assign(n, {}); t.assign(n, {});
-    x_c.assign(n, {}); overlap.assign(n, 0); f_n.assign(n, 0); touching.assign(n, 0);
+    p.resize(n);
+    w.resize(n);
+    id.resize(n);
+    hist.assign(n, {});
+    f.assign(n, {});
+    t.assign(n, {});
+    x_c.assign(n, {});
+    overlap.assign(n, 0);
+    f_n.assign(n, 0);
+    touching.assign(n, 0);
   }
 };
 

@@ -57,8 +57,9 @@ void Simulation::prepare() {
     }
   wall_pairs_.resize(walls_.size() * static_cast<std::size_t>(nm));
   for (std::size_t w = 0; w < walls_.size(); ++w)
-    for (int m = 0; m < nm; ++m) wall_pairs_[w * static_cast<std::size_t>(nm) + static_cast<std::size_t>(m)] =
-        pairs_[static_cast<std::size_t>(walls_[w].material * nm + m)];
+    for (int m = 0; m < nm; ++m)
+      wall_pairs_[w * static_cast<std::size_t>(nm) + static_cast<std::size_t>(m)] =
+          pairs_[static_cast<std::size_t>(walls_[w].material * nm + m)];
   r_min_ = std::numeric_limits<real_t>::max();
   for (std::size_t k = 0; k < p_.n_owned(); ++k) r_min_ = std::min(r_min_, p_.radius[k]);
   if (p_.n_owned() == 0) r_min_ = 0;
@@ -71,13 +72,13 @@ void Simulation::prepare() {
 void Simulation::step() {
   if (!prepared_) prepare();
   if (!forces_valid_) compute_forces();
-  update_walls();   // prescribed or controlled wall motion over [t, t+dt]
-  const real_t moved = first_half();  // half kick, drift, rotate, periodic wrap
+  update_walls();                             // prescribed or controlled wall motion over [t, t+dt]
+  const real_t moved = first_half();          // half kick, drift, rotate, periodic wrap
   if (neighbor_update_due(moved)) rebuild();  // neighbour list and rows, history kept by id key
-  pair_forces();    // particle-particle rows
-  wall_forces();    // particle-wall rows and wall totals
-  gather(true);     // per-grain sums in fixed order, gravity, local damping; then, in the same
-                    // pass, second_half: half kick, blow-up checks
+  pair_forces();                              // particle-particle rows
+  wall_forces();                              // particle-wall rows and wall totals
+  gather(true);  // per-grain sums in fixed order, gravity, local damping; then, in the same
+                 // pass, second_half: half kick, blow-up checks
   time_ += cfg_.dt;
   ++step_;
 }
@@ -108,7 +109,7 @@ real_t Simulation::first_half() {
   const std::size_t n = p_.n_owned();
   const bool track = x_at_rebuild_.size() == n && !need_rebuild_;
   real_t maxd2 = 0;
-#pragma omp parallel for schedule(static) reduction(max : maxd2) if(static_cast<long>(n) >= cfg_.parallel_min)
+#pragma omp parallel for schedule(static) reduction(max : maxd2) if (n >= cfg_.parallel_min)
   for (std::size_t k = 0; k < n; ++k) {
     p_.v[k] += (h * p_.inv_mass[k]) * p_.force[k];
     p_.omega[k] += (h * p_.inv_inertia[k]) * p_.torque[k];
@@ -146,34 +147,48 @@ void Simulation::blow_up(const std::string& what) const {
   std::size_t wr = 0;
   for (std::size_t r = 0; r < pc_.size(); ++r) {
     const real_t ratio = pc_.overlap[r] / std::min(p_.radius[pc_.i[r]], p_.radius[pc_.j[r]]);
-    if (ratio > worst) { worst = ratio; wr = r; }
+    if (ratio > worst) {
+      worst = ratio;
+      wr = r;
+    }
   }
   for (std::size_t r = 0; r < wc_.size(); ++r) {
     const real_t ratio = wc_.overlap[r] / p_.radius[wc_.p[r]];
-    if (ratio > worst) { worst = ratio; wr = pc_.size() + r; }
+    if (ratio > worst) {
+      worst = ratio;
+      wr = pc_.size() + r;
+    }
   }
   if (worst > 0) {
     if (wr < pc_.size())
       s << "  largest overlap: grains " << pc_.id_i[wr] << " and " << pc_.id_j[wr] << ", delta = " << pc_.overlap[wr]
         << " m = " << worst << " of the smaller radius (limit max_overlap = " << cfg_.max_overlap << ")\n";
     else
-      s << "  largest overlap: grain " << wc_.id[wr - pc_.size()] << " on wall '" << walls_[static_cast<std::size_t>(wc_.w[wr - pc_.size()])].name
-        << "', delta = " << wc_.overlap[wr - pc_.size()] << " m = " << worst << " of its radius (limit max_overlap = "
-        << cfg_.max_overlap << ")\n";
+      s << "  largest overlap: grain " << wc_.id[wr - pc_.size()] << " on wall '"
+        << walls_[static_cast<std::size_t>(wc_.w[wr - pc_.size()])].name
+        << "', delta = " << wc_.overlap[wr - pc_.size()] << " m = " << worst
+        << " of its radius (limit max_overlap = " << cfg_.max_overlap << ")\n";
   }
   real_t vmax = -1;
   std::size_t kv = 0;
   for (std::size_t k = 0; k < p_.n_owned(); ++k) {
     const real_t v = norm(p_.v[k]);
-    if (!(v <= vmax)) { vmax = v; kv = k; }
-    if (!isfinite(p_.x[k]) || !std::isfinite(v)) { kv = k; vmax = v; break; }
+    if (!(v <= vmax)) {
+      vmax = v;
+      kv = k;
+    }
+    if (!isfinite(p_.x[k]) || !std::isfinite(v)) {
+      kv = k;
+      vmax = v;
+      break;
+    }
   }
   if (p_.n_owned())
     s << "  fastest grain: id " << p_.id[kv] << ", |v| = " << vmax << " m/s, moves " << vmax * cfg_.dt
       << " m per step (limit " << cfg_.max_step_travel << " R_min = " << cfg_.max_step_travel * r_min_ << " m)\n";
   const real_t dtr = rayleigh_step();
-  s << "  time step dt = " << cfg_.dt << " s = " << (dtr > 0 ? cfg_.dt / dtr : 0)
-    << " of the Rayleigh step " << dtr << " s; a step above about 0.3 of it, too soft walls, or too fast loading"
+  s << "  time step dt = " << cfg_.dt << " s = " << (dtr > 0 ? cfg_.dt / dtr : 0) << " of the Rayleigh step " << dtr
+    << " s; a step above about 0.3 of it, too soft walls, or too fast loading"
     << " are the usual causes";
   throw BlowUpError(s.str());
 }
@@ -190,7 +205,8 @@ real_t Simulation::rayleigh_step() const {
 
 real_t Simulation::kinetic_energy() const {
   real_t e = 0;
-  for (index_t s : p_.by_id()) e += 0.5 * p_.mass[static_cast<std::size_t>(s)] * norm2(p_.v[static_cast<std::size_t>(s)]);
+  for (index_t s : p_.by_id())
+    e += 0.5 * p_.mass[static_cast<std::size_t>(s)] * norm2(p_.v[static_cast<std::size_t>(s)]);
   return e;
 }
 

@@ -27,7 +27,7 @@ struct SimulationConfig {
   // Loops over fewer items run on one thread: an OpenMP fork/join costs microseconds (far more on
   // a loaded machine), more than the work of a few thousand grains. Tests of thread-count
   // independence set 0.
-  long parallel_min = 4096;
+  std::size_t parallel_min = 4096;
 };
 
 struct Diagnostics {
@@ -55,13 +55,18 @@ class Simulation {
   void invalidate_neighbors() { need_rebuild_ = true; }
 
   void step();
-  void run(std::int64_t steps) { for (std::int64_t k = 0; k < steps; ++k) step(); }
+  void run(std::int64_t steps) {
+    for (std::int64_t k = 0; k < steps; ++k) step();
+  }
 
   real_t time() const { return time_; }
   std::int64_t step_count() const { return step_; }
   real_t dt() const { return cfg_.dt; }
   void set_dt(real_t dt) { cfg_.dt = dt; }
-  void set_time(real_t t, std::int64_t step) { time_ = t; step_ = step; }
+  void set_time(real_t t, std::int64_t step) {
+    time_ = t;
+    step_ = step;
+  }
   real_t skin() const { return skin_; }
   void set_gravity(const Vec3& g) { cfg_.gravity = g; }
 
@@ -71,12 +76,12 @@ class Simulation {
   }
 
   // Reductions in id order, so that they are bitwise reproducible.
-  real_t kinetic_energy() const;             // translational [J]
-  real_t rotational_energy() const;          // [J]
-  real_t max_speed() const;                  // [m/s]
-  std::int64_t contact_count() const;        // touching particle-particle pairs
+  real_t kinetic_energy() const;       // translational [J]
+  real_t rotational_energy() const;    // [J]
+  real_t max_speed() const;            // [m/s]
+  std::int64_t contact_count() const;  // touching particle-particle pairs
   std::int64_t wall_contact_count() const;
-  real_t coordination_number() const;        // 2 * pair contacts / N (walls not counted)
+  real_t coordination_number() const;  // 2 * pair contacts / N (walls not counted)
 
   // Rayleigh step of the current grains [s] (0 when there are none).
   real_t rayleigh_step() const;
@@ -88,8 +93,15 @@ class Simulation {
   const Diagnostics& diagnostics() const { return diag_; }
 
   // Contact histories keyed by ids, for checkpoints; restore before the first step.
-  struct SavedPairHistory { ident_t a, b; contact::ContactHistory h; };
-  struct SavedWallHistory { ident_t a; int w; contact::ContactHistory h; };
+  struct SavedPairHistory {
+    ident_t a, b;
+    contact::ContactHistory h;
+  };
+  struct SavedWallHistory {
+    ident_t a;
+    int w;
+    contact::ContactHistory h;
+  };
   std::vector<SavedPairHistory> saved_pair_history() const;
   std::vector<SavedWallHistory> saved_wall_history() const;
   void restore_history(std::vector<SavedPairHistory> pairs, std::vector<SavedWallHistory> walls);
@@ -106,7 +118,7 @@ class Simulation {
   bool neighbor_update_due(real_t moved) const;
   void pair_forces();
   void wall_forces();
-  void gather(bool kick);  // kick: and second_half (half kick, blow-up checks), in one pass
+  void gather(bool kick);                        // kick: and second_half (half kick, blow-up checks), in one pass
   void check_step(real_t vmax2, int bad) const;  // second_half's blow-up checks
   [[noreturn]] void blow_up(const std::string& what) const;
 

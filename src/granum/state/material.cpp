@@ -29,10 +29,16 @@ PairParams MaterialTable::mix(int ia, int ib) const {
   auto inv_g = [](const Material& m) { return m.rigid ? 0.0 : 2.0 * (2.0 - m.nu) * (1.0 + m.nu) / m.E; };
   p.E_eff = 1.0 / (inv_e(a) + inv_e(b));
   p.G_eff = 1.0 / (inv_g(a) + inv_g(b));
-  if (a.rigid && b.rigid) { p.E_eff = 0; p.G_eff = 0; }
-  if (a.rigid) p.E_lin = b.E;
-  else if (b.rigid) p.E_lin = a.E;
-  else p.E_lin = 2.0 * a.E * b.E / (a.E + b.E);
+  if (a.rigid && b.rigid) {
+    p.E_eff = 0;
+    p.G_eff = 0;
+  }
+  if (a.rigid)
+    p.E_lin = b.E;
+  else if (b.rigid)
+    p.E_lin = a.E;
+  else
+    p.E_lin = 2.0 * a.E * b.E / (a.E + b.E);
   p.e_n = std::sqrt(a.e_n * b.e_n);
   p.mu = std::sqrt(a.mu * b.mu);
   p.mu_roll = std::sqrt(a.mu_roll * b.mu_roll);

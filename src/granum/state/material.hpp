@@ -19,18 +19,18 @@ namespace granum::state {
 
 struct Material {
   std::string name;
-  real_t density = 0;        // rho [kg/m^3]
-  real_t E = 0;              // Young's modulus [Pa]
-  real_t nu = 0;             // Poisson's ratio [-]
-  real_t G = 0;              // shear modulus [Pa]; 0 means derived, E / (2 (1 + nu))
-  real_t e_n = 1;            // normal coefficient of restitution [-], in (0, 1]
-  real_t mu = 0;             // Coulomb friction coefficient [-]
-  real_t mu_roll = 0;        // rolling friction coefficient [-]
-  bool rigid = false;        // infinitely stiff (walls): drops out of E* and G*
-  real_t k_n = 0;            // linear model: normal stiffness [N/m]; 0 means derived from E
-  real_t k_t = 0;            // linear model: tangential stiffness [N/m]; 0 means k_n / kappa
-  real_t kappa = 1;          // linear model: stiffness ratio k_n / k_t [-]
-  real_t eta_roll = 0.3;     // epsd rolling: damping ratio of the rolling dashpot [-]
+  real_t density = 0;     // rho [kg/m^3]
+  real_t E = 0;           // Young's modulus [Pa]
+  real_t nu = 0;          // Poisson's ratio [-]
+  real_t G = 0;           // shear modulus [Pa]; 0 means derived, E / (2 (1 + nu))
+  real_t e_n = 1;         // normal coefficient of restitution [-], in (0, 1]
+  real_t mu = 0;          // Coulomb friction coefficient [-]
+  real_t mu_roll = 0;     // rolling friction coefficient [-]
+  bool rigid = false;     // infinitely stiff (walls): drops out of E* and G*
+  real_t k_n = 0;         // linear model: normal stiffness [N/m]; 0 means derived from E
+  real_t k_t = 0;         // linear model: tangential stiffness [N/m]; 0 means k_n / kappa
+  real_t kappa = 1;       // linear model: stiffness ratio k_n / k_t [-]
+  real_t eta_roll = 0.3;  // epsd rolling: damping ratio of the rolling dashpot [-]
 
   real_t shear_modulus() const { return G > 0 ? G : E / (2.0 * (1.0 + nu)); }
 };
@@ -44,17 +44,17 @@ struct PairOverride {
 // What the contact kernel reads for one pair of materials. Radius-dependent quantities are formed
 // per contact from these.
 struct PairParams {
-  real_t E_eff = 0;     // E* [Pa]
-  real_t G_eff = 0;     // G* [Pa]
-  real_t E_lin = 0;     // modulus for a derived linear stiffness [Pa]: harmonic mean, rigid side dropped
+  real_t E_eff = 0;  // E* [Pa]
+  real_t G_eff = 0;  // G* [Pa]
+  real_t E_lin = 0;  // modulus for a derived linear stiffness [Pa]: harmonic mean, rigid side dropped
   real_t e_n = 1;
   real_t mu = 0;
   real_t mu_roll = 0;
-  real_t k_n = 0;       // [N/m]; 0: derived per contact, k_n = pi r_min^2 E_lin / (R_i + R_j)
-  real_t k_t = 0;       // [N/m]; 0: k_n / kappa
+  real_t k_n = 0;  // [N/m]; 0: derived per contact, k_n = pi r_min^2 E_lin / (R_i + R_j)
+  real_t k_t = 0;  // [N/m]; 0: k_n / kappa
   real_t kappa = 1;
   real_t eta_roll = 0.3;
-  real_t gamma = 0;     // dimensionless damping factor, c = gamma sqrt(m* S); set by the damping model
+  real_t gamma = 0;  // dimensionless damping factor, c = gamma sqrt(m* S); set by the damping model
 };
 
 class MaterialTable {

@@ -15,10 +15,10 @@
 namespace granum::state {
 
 struct ParticleInit {
-  ident_t id = -1;              // -1: the store assigns the next free id
-  real_t radius = 0;         // [m]
-  int material = 0;          // index into the MaterialTable
-  Vec3 x{}, v{}, omega{};    // [m], [m/s], [rad/s]
+  ident_t id = -1;         // -1: the store assigns the next free id
+  real_t radius = 0;       // [m]
+  int material = 0;        // index into the MaterialTable
+  Vec3 x{}, v{}, omega{};  // [m], [m/s], [rad/s]
 };
 
 class ParticleStore {
@@ -27,10 +27,10 @@ class ParticleStore {
   std::vector<ident_t> id;
   std::vector<real_t> radius, mass, inv_mass, inv_inertia;  // [m], [kg], [1/kg], [1/(kg m^2)]
   std::vector<int> material;
-  std::vector<Vec3> x, v, omega;      // position [m], velocity [m/s], angular velocity [rad/s]
-  std::vector<Vec3> force, torque;    // [N], [N m], of the last completed force evaluation
-  std::vector<Quat> q;                // orientation
-  std::vector<int> contacts;          // touching partners (particles and walls) at the last step
+  std::vector<Vec3> x, v, omega;    // position [m], velocity [m/s], angular velocity [rad/s]
+  std::vector<Vec3> force, torque;  // [N], [N m], of the last completed force evaluation
+  std::vector<Quat> q;              // orientation
+  std::vector<int> contacts;        // touching partners (particles and walls) at the last step
 
   std::size_t size() const { return id.size(); }
   std::size_t n_owned() const { return n_owned_; }

@@ -32,15 +32,17 @@ enum class MotionKind { fixed, constant, table, controlled };
 
 struct WallMotion {
   MotionKind kind = MotionKind::fixed;
-  Vec3 velocity{};             // constant, and the current value of controlled [m/s]
-  std::vector<real_t> times;   // table [s], increasing
+  Vec3 velocity{};               // constant, and the current value of controlled [m/s]
+  std::vector<real_t> times;     // table [s], increasing
   std::vector<Vec3> velocities;  // table [m/s]
 
   Vec3 velocity_at(real_t t) const {
     switch (kind) {
-      case MotionKind::fixed: return {};
+      case MotionKind::fixed:
+        return {};
       case MotionKind::constant:
-      case MotionKind::controlled: return velocity;
+      case MotionKind::controlled:
+        return velocity;
       case MotionKind::table: {
         if (times.empty()) return {};
         if (t <= times.front()) return velocities.front();
@@ -59,10 +61,10 @@ struct Wall {
   std::string name;
   WallKind kind = WallKind::plane;
   int material = 0;
-  Vec3 point{};         // plane point, disk centre, cylinder axis start [m]
-  Vec3 normal{0, 0, 1}; // plane normal into the domain, disk normal, cylinder axis (unit) [-]
-  real_t radius = 0;    // disk or cylinder radius [m]
-  real_t length = 0;    // cylinder length along the axis [m]
+  Vec3 point{};          // plane point, disk centre, cylinder axis start [m]
+  Vec3 normal{0, 0, 1};  // plane normal into the domain, disk normal, cylinder axis (unit) [-]
+  real_t radius = 0;     // disk or cylinder radius [m]
+  real_t length = 0;     // cylinder length along the axis [m]
   WallMotion motion;
 
   // State, updated by the engine.
@@ -91,17 +93,26 @@ struct Wall {
         }
         const Vec3 e = x - (point + radial * (radius / rho));
         const real_t dist = norm(e);
-        if (dist == 0) { n = normal; return -r; }
+        if (dist == 0) {
+          n = normal;
+          return -r;
+        }
         n = e / dist;
         return dist - r;
       }
       case WallKind::cylinder: {
         const Vec3 d = x - point;
         const real_t a = dot(d, normal);
-        if (a < 0 || a > length) { n = Vec3{}; return far; }
+        if (a < 0 || a > length) {
+          n = Vec3{};
+          return far;
+        }
         const Vec3 radial = d - a * normal;
         const real_t rho = norm(radial);
-        if (rho == 0) { n = Vec3{}; return radius - r; }
+        if (rho == 0) {
+          n = Vec3{};
+          return radius - r;
+        }
         n = radial * (-1.0 / rho);
         return radius - rho - r;
       }

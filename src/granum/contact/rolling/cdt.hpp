@@ -19,7 +19,7 @@ namespace granum::contact {
 struct CdtRolling {
   static constexpr const char* name = "cdt";
   GRANUM_INLINE static Vec3 torque(const ContactGeometry& g, const state::PairParams& p, ContactHistory&,
-                     const NormalResult& nr, real_t, real_t dt) {
+                                   const NormalResult& nr, real_t, real_t dt) {
     const Vec3 w = g.w_rel - dot(g.w_rel, g.n) * g.n;
     const real_t w2 = norm2(w);
     if (w2 == 0 || p.mu_roll == 0) return {};

@@ -18,7 +18,7 @@ namespace granum::contact {
 struct EpsdRolling {
   static constexpr const char* name = "epsd";
   GRANUM_INLINE static Vec3 torque(const ContactGeometry& g, const state::PairParams& p, ContactHistory& h,
-                     const NormalResult& nr, real_t f_n, real_t dt) {
+                                   const NormalResult& nr, real_t f_n, real_t dt) {
     rotate_into_plane(h.m_roll, g.n);
     const Vec3 w = g.w_rel - dot(g.w_rel, g.n) * g.n;
     const real_t k_r = 2.25 * nr.s_n * p.mu_roll * p.mu_roll * g.r_eff * g.r_eff;

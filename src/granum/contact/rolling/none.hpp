@@ -7,7 +7,8 @@ namespace granum::contact {
 
 struct NoRolling {
   static constexpr const char* name = "none";
-  GRANUM_INLINE static Vec3 torque(const ContactGeometry&, const state::PairParams&, ContactHistory&, const NormalResult&, real_t, real_t) {
+  GRANUM_INLINE static Vec3 torque(const ContactGeometry&, const state::PairParams&, ContactHistory&,
+                                   const NormalResult&, real_t, real_t) {
     return {};
   }
 };

@@ -41,8 +41,8 @@ GRANUM_INLINE void rotate_into_plane(Vec3& xi, const Vec3& n) {
 }
 
 // Returns the tangential force on i; updates xi.
-GRANUM_INLINE Vec3 coulomb_spring_dashpot(Vec3& xi, const Vec3& v_t, real_t k_t, real_t c_t, real_t f_n_abs,
-                                          real_t mu, real_t dt) {
+GRANUM_INLINE Vec3 coulomb_spring_dashpot(Vec3& xi, const Vec3& v_t, real_t k_t, real_t c_t, real_t f_n_abs, real_t mu,
+                                          real_t dt) {
   xi += v_t * dt;
   const Vec3 f = -k_t * xi - c_t * v_t;
   const real_t f_max = mu * f_n_abs;
