@@ -10,15 +10,7 @@ using namespace granum;
 
 static void BM_HertzMindlinCdt(benchmark::State& st) {
   state::MaterialTable mt;
-  state::Material m;
-  m.name = "sand";
-  m.density = 2650;
-  m.E = 73e9;
-  m.nu = 0.17;
-  m.e_n = 0.5;
-  m.mu = 0.2;
-  m.mu_roll = 0.01;
-  mt.add(m);
+  mt.add(bench::sand_material());
   state::PairParams pp = mt.mix(0, 0);
   auto cfg = contact::ContactLawConfig::preset("hertz_mindlin");
   contact::prepare_pair(cfg, pp);

@@ -7,8 +7,8 @@
 
 namespace granum::bench {
 
-inline sim::Simulation lattice_case(int nx, int ny, int nz) {
-  state::MaterialTable mt;
+// The sand of the second seed, Table 1 (physics.md 7).
+inline state::Material sand_material() {
   state::Material sand;
   sand.name = "sand";
   sand.density = 2650;
@@ -17,6 +17,12 @@ inline sim::Simulation lattice_case(int nx, int ny, int nz) {
   sand.e_n = 0.5;
   sand.mu = 0.2;
   sand.mu_roll = 0.01;
+  return sand;
+}
+
+inline sim::Simulation lattice_case(int nx, int ny, int nz) {
+  state::MaterialTable mt;
+  const state::Material sand = sand_material();
   mt.add(sand);
   state::Material wall = sand;
   wall.name = "wall";
