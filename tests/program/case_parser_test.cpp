@@ -8,16 +8,12 @@
 #include "granum/app/case_parser.hpp"
 #include "granum/app/toml_reader.hpp"
 #include "granum/core/error.hpp"
+#include "program_test_util.hpp"
 
 namespace granum::app {
 namespace {
 
-std::string tiny() {
-  std::ifstream in(GRANUM_PROGRAM_TEST_DIR "/cases/tiny.toml");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string tiny() { return test::tiny_case(); }
 
 std::string error_of(const std::string& text, const std::vector<std::string>& sets = {}) {
   try {

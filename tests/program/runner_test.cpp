@@ -11,16 +11,12 @@
 #include "granum/app/case_builder.hpp"
 #include "granum/app/case_parser.hpp"
 #include "granum/app/runner.hpp"
+#include "program_test_util.hpp"
 
 namespace granum::app {
 namespace {
 
-std::string tiny() {
-  std::ifstream in(GRANUM_PROGRAM_TEST_DIR "/cases/tiny.toml");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string tiny() { return test::tiny_case(); }
 
 std::filesystem::path out_dir(const std::string& name) {
   const auto p = std::filesystem::path(testing::TempDir()) / ("granum_runner_test_" + name);

@@ -182,7 +182,6 @@ void Simulation::pair_forces() {
           pc_.t_i[r] = {};
           pc_.t_j[r] = {};
           pc_.overlap[r] = 0;
-          pc_.f_n[r] = 0;
         }
         continue;
       }
@@ -196,7 +195,6 @@ void Simulation::pair_forces() {
       pc_.t_i[r] = cf.t_i;
       pc_.t_j[r] = cf.t_j;
       pc_.overlap[r] = g.delta;
-      pc_.f_n[r] = cf.f_n_el;
       max_ratio = raise_overlap_ratio(max_ratio, g.delta, g.r_min);
     }
     return 0;
@@ -223,7 +221,6 @@ void Simulation::wall_forces() {
           wc_.f[r] = {};
           wc_.t[r] = {};
           wc_.overlap[r] = 0;
-          wc_.f_n[r] = 0;
         }
         continue;
       }
@@ -236,7 +233,6 @@ void Simulation::wall_forces() {
       wc_.t[r] = cf.t_i;
       wc_.x_c[r] = p_.x[k] - g.lever_i * n;
       wc_.overlap[r] = g.delta;
-      wc_.f_n[r] = cf.f_n_el;
       max_ratio = raise_overlap_ratio(max_ratio, g.delta, g.r_min);
     }
     return 0;

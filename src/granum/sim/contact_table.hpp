@@ -27,7 +27,6 @@ struct PairContacts {
   std::vector<contact::EffectiveRadiusMass> rm;
   std::vector<Vec3> f, t_i, t_j;  // force on i [N], torques [N m]
   std::vector<real_t> overlap;    // [m], 0 when apart
-  std::vector<real_t> f_n;        // elastic normal force [N]
   std::vector<std::uint8_t> touching;
   // Gather lists: rows of slot s are refs[start[s] .. start[s+1]), each (row << 1 | is_j).
   std::vector<std::int64_t> start;
@@ -45,7 +44,6 @@ struct PairContacts {
     t_i.assign(n, {});
     t_j.assign(n, {});
     overlap.assign(n, 0);
-    f_n.assign(n, 0);
     touching.assign(n, 0);
   }
 };
@@ -56,7 +54,7 @@ struct WallContacts {
   std::vector<ident_t> id;
   std::vector<contact::ContactHistory> hist;
   std::vector<Vec3> f, t, x_c;  // force and torque on the grain [N], [N m]; contact point [m]
-  std::vector<real_t> overlap, f_n;
+  std::vector<real_t> overlap;
   std::vector<std::uint8_t> touching;
   std::vector<std::int64_t> start;       // rows of slot s: start[s] .. start[s+1]
   std::vector<std::int64_t> by_wall_id;  // rows sorted by (wall, id): the wall-force sum order
@@ -71,7 +69,6 @@ struct WallContacts {
     t.assign(n, {});
     x_c.assign(n, {});
     overlap.assign(n, 0);
-    f_n.assign(n, 0);
     touching.assign(n, 0);
   }
 };
