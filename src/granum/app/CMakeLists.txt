@@ -5,6 +5,10 @@ add_library(granum_app
   case_keys.cpp
   case_parser.cpp
   section_readers.cpp
+  wall_reader.cpp
+  particles_reader.cpp
+  stage_reader.cpp
+  object_keys.cpp
   model_keys.cpp
   particle_insertion.cpp
   case_builder.cpp

@@ -33,7 +33,8 @@ const KeyTable& simulation_keys() {
           {"gravity", KeyType::vec3, "m/s^2", {}, {}, "[0, 0, -9.81]", "gravitational acceleration"},
           {"skin", KeyType::number, "m", Range::non_negative(), 0, "0 (= 0.2 R_min)", "neighbour-list skin"},
           {"local_damping", KeyType::number, "-", Range::closed_open(0, 1), 0, "",
-           "PFC local non-viscous damping alpha (0.7 in Potyondy & Cundall (2004), Int. J. Rock Mech. Min. Sci., for quasi-static loading; docs/references.md)"},
+           "PFC local non-viscous damping alpha (0.7 in Potyondy & Cundall (2004), Int. J. Rock Mech. Min. Sci., for "
+           "quasi-static loading; docs/references.md)"},
           {"max_overlap", KeyType::number, "-", Range::open_closed(0, 1), 0.1, "",
            "blow-up when an overlap exceeds this fraction of the smaller radius"},
           {"seed", KeyType::integer, "-", Range::closed(0, 9.2e18), 1, "",
@@ -326,8 +327,40 @@ const KeyTable& material_pair_keys() {
 }
 
 std::vector<const KeyTable*> all_key_tables() {
-  std::vector<const KeyTable*> out{&simulation_keys(),    &domain_keys(), &contact_keys(), &material_keys(),
-                                   &material_pair_keys(), &output_keys(), &track_keys()};
+  std::vector<const KeyTable*> out{&simulation_keys(),
+                                   &domain_keys(),
+                                   &contact_keys(),
+                                   &material_keys(),
+                                   &material_pair_keys(),
+                                   &wall_keys(),
+                                   &wall_plane_keys(),
+                                   &wall_disk_keys(),
+                                   &wall_cylinder_keys(),
+                                   &wall_box_keys(),
+                                   &wall_motion_keys(),
+                                   &wall_velocity_table_keys(),
+                                   &wall_servo_keys(),
+                                   &particles_keys(),
+                                   &particles_import_keys(),
+                                   &particles_dump_keys(),
+                                   &particles_grains_keys(),
+                                   &particles_random_keys(),
+                                   &particles_lattice_keys(),
+                                   &particles_region_keys(),
+                                   &particles_cylinder_keys(),
+                                   &distribution_keys(),
+                                   &distribution_uniform_keys(),
+                                   &distribution_sieve_keys(),
+                                   &distribution_mixture_keys(),
+                                   &distribution_fraction_keys(),
+                                   &stage_keys(),
+                                   &stage_end_keys(),
+                                   &stage_condition_keys(),
+                                   &stage_wall_force_keys(),
+                                   &stage_wall_pressure_keys(),
+                                   &stage_wall_displacement_keys(),
+                                   &output_keys(),
+                                   &track_keys()};
   for (const auto& m : protocol::lab_tests()) out.push_back(&m.keys());
   return out;
 }

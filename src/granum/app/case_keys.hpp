@@ -15,8 +15,43 @@ const KeyTable& material_pair_keys();
 const KeyTable& output_keys();
 const KeyTable& track_keys();
 
+// [[wall]] (object_keys.cpp): the common keys, one table per type, the motion keys (also of a
+// stage's [stage.walls.NAME]) and the motion's sub-tables.
+const KeyTable& wall_keys();
+const KeyTable& wall_plane_keys();
+const KeyTable& wall_disk_keys();
+const KeyTable& wall_cylinder_keys();
+const KeyTable& wall_box_keys();
+const KeyTable& wall_motion_keys();
+const KeyTable& wall_velocity_table_keys();
+const KeyTable& wall_servo_keys();
+
+// [[particles]]: the source keys, the keys of each kind of source, and the sub-tables.
+const KeyTable& particles_keys();
+const KeyTable& particles_import_keys();  // file and dump
+const KeyTable& particles_dump_keys();
+const KeyTable& particles_grains_keys();  // lattice and random
+const KeyTable& particles_random_keys();
+const KeyTable& particles_lattice_keys();   // lattice = { ... }
+const KeyTable& particles_region_keys();    // random = { ... }
+const KeyTable& particles_cylinder_keys();  // random = { cylinder = { ... } }
+const KeyTable& distribution_keys();        // diameter_distribution = { ... }
+const KeyTable& distribution_uniform_keys();
+const KeyTable& distribution_sieve_keys();
+const KeyTable& distribution_mixture_keys();
+const KeyTable& distribution_fraction_keys();  // fractions = [{ ... }, ...]
+
+// [[stage]]: the common keys, the end conditions, the keys of a conditional end and the end
+// conditions' sub-tables.
+const KeyTable& stage_keys();
+const KeyTable& stage_end_keys();
+const KeyTable& stage_condition_keys();
+const KeyTable& stage_wall_force_keys();
+const KeyTable& stage_wall_pressure_keys();
+const KeyTable& stage_wall_displacement_keys();
+
 // Every table `granum keys` prints, in the order of docs/case-file.md: the program's, then each
-// lab test's.
+// lab test's. `granum keys SECTION` prints the section's table and those of its group.
 std::vector<const KeyTable*> all_key_tables();
 
 }  // namespace granum::app

@@ -252,7 +252,7 @@ CaseConfig parse_tree(toml::table& root, const std::string& text, const std::str
   std::vector<std::string> wall_all;  // every name a wall reference may use
   const auto walls = table_array(root, "wall");
   for (std::size_t k = 0; k < walls.size(); ++k) {
-    TableReader r(*walls[k], indexed("wall", k), wall_keys);
+    TableReader r(*walls[k], indexed("wall", k), wall_tables());
     c.walls.push_back(read_wall(r));
     check_ref(r, "material", c.walls.back().material, mat_names, "[[material]]");
     for (const auto& n : wall_names(c.walls.back())) {
@@ -279,10 +279,7 @@ CaseConfig parse_tree(toml::table& root, const std::string& text, const std::str
         path));
   std::vector<std::string> stage_names;
   for (std::size_t k = 0; k < stages.size(); ++k) {
-    TableReader r(*stages[k], indexed("stage", k),
-                  {"name", "kind", "time", "steps", "kinetic_energy_below", "wall_force_above", "wall_pressure_above",
-                   "wall_displacement", "kinetic_energy_per_grain_below", "poured", "min_time", "max_time",
-                   "check_every", "gravity", "walls", "remove_above", "remove_by"});
+    TableReader r(*stages[k], indexed("stage", k), stage_tables());
     c.stages.push_back(read_stage(r, c));
     StageSpec& s = c.stages.back();
     if (std::find(stage_names.begin(), stage_names.end(), s.name) != stage_names.end())
@@ -292,7 +289,7 @@ CaseConfig parse_tree(toml::table& root, const std::string& text, const std::str
       const char* key = s.end == EndKind::wall_force_above      ? "wall_force_above"
                         : s.end == EndKind::wall_pressure_above ? "wall_pressure_above"
                                                                 : "wall_displacement";
-      auto t = *r.opt_table(key, {"wall", "value", "component", "area"});
+      auto t = *r.opt_table(key, {&stage_end_table_keys(s.end)});
       check_ref(t, "wall", s.wall, wall_all, "wall");
       if (s.end == EndKind::wall_pressure_above) {
         const WallSpec* w = nullptr;
@@ -336,7 +333,7 @@ CaseConfig parse_tree(toml::table& root, const std::string& text, const std::str
   for (std::size_t k = 0; k < sources.size(); ++k) {
     c.sources.push_back(read_source(*sources[k], indexed("particles", k)));
     ParticleSourceSpec& s = c.sources.back();
-    TableReader r(*sources[k], indexed("particles", k), source_keys);
+    TableReader r(*sources[k], indexed("particles", k), particles_tables());
     // lattice and random grains name their material; "" is no material, not the first one
     if (s.kind == SourceKind::lattice || s.kind == SourceKind::random)
       check_ref(r, "material", s.material, mat_names, "[[material]]");

@@ -299,7 +299,7 @@ int cmd_keys(const std::string& section) {
     std::vector<std::string> names;
     for (const KeyTable* t : all_key_tables()) {
       names.push_back(t->section);
-      if (section.empty() || section == t->section) std::printf("%s\n", t->markdown().c_str());
+      if (section.empty() || section == t->section || section == t->group) std::printf("%s\n", t->markdown().c_str());
     }
     if (!section.empty() && std::find(names.begin(), names.end(), section) == names.end())
       throw InputError(fmt::format("keys {}: no key table for this section; tables: {}", section, join(names)));

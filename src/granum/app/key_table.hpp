@@ -13,7 +13,19 @@
 
 namespace granum::app {
 
-enum class KeyType { number, integer, boolean, string, number_list, string_list, vec3, table };
+enum class KeyType {
+  number,
+  integer,
+  boolean,
+  string,
+  number_list,
+  string_list,
+  vec3,
+  table,
+  integer_triple,  // [nx, ny, nz]
+  vec3_list,       // [[x, y, z], ...]
+  table_list,      // [{ ... }, ...]
+};
 
 struct KeySpec {
   std::string name;
@@ -26,9 +38,12 @@ struct KeySpec {
 };
 
 struct KeyTable {
-  std::string section;  // "oedometer", "simulation", "output", "track"
-  std::string title;    // "[oedometer]", "[[track]]"
+  std::string section;  // "oedometer", "simulation", "output", "track", "wall_servo"
+  std::string title;    // "[oedometer]", "[[track]]", "servo = { ... } of a [[wall]]"
   std::vector<KeySpec> keys;
+  // A variant or sub-table of a section (a wall type, a servo, a particle source kind): the
+  // section it belongs to, which `granum keys SECTION` prints with it; empty for a section.
+  std::string group = {};
 
   std::vector<std::string> names() const;
   const KeySpec& at(std::string_view key) const;  // std::logic_error for an undeclared key

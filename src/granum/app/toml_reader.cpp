@@ -129,13 +129,32 @@ TableReader::TableReader(const toml::table& t, std::string path, std::vector<std
 
 TableReader::TableReader(const toml::table& t, std::string path, const KeyTable& keys)
     : TableReader(t, std::move(path), keys.names()) {
-  keys_ = &keys;
+  keys_ = {&keys};
+}
+
+static std::vector<std::string> names_of(const std::vector<const KeyTable*>& tables) {
+  std::vector<std::string> out;
+  for (const KeyTable* k : tables)
+    for (const auto& n : k->names())
+      if (std::find(out.begin(), out.end(), n) == out.end()) out.push_back(n);
+  return out;
+}
+
+TableReader::TableReader(const toml::table& t, std::string path, std::vector<const KeyTable*> tables,
+                         std::vector<std::string> allowed)
+    : TableReader(t, std::move(path), allowed.empty() ? names_of(tables) : std::move(allowed)) {
+  keys_ = std::move(tables);
 }
 
 const KeySpec& TableReader::spec(std::string_view key) const {
-  if (!keys_) throw std::logic_error(fmt::format("[{}] was read without its key table", path_));
-  return keys_->at(key);
+  if (keys_.empty()) throw std::logic_error(fmt::format("[{}] was read without its key table", path_));
+  for (const KeyTable* k : keys_)
+    for (const auto& s : k->keys)
+      if (s.name == key) return s;
+  return keys_.front()->at(key);  // throws, naming the key
 }
+
+const std::string& TableReader::unit_of(std::string_view key) const { return spec(key).unit; }
 
 real_t TableReader::number(std::string_view key) const {
   const KeySpec& k = spec(key);
@@ -354,6 +373,16 @@ std::optional<TableReader> TableReader::opt_table(std::string_view key, std::vec
   if (!t)
     bad_type(key, *n, "a table, e.g. " + std::string(key) + " = { " + (allowed.empty() ? "" : allowed[0]) + " = ... }");
   return TableReader(*t, key_path(key), std::move(allowed));
+}
+
+std::optional<TableReader> TableReader::opt_table(std::string_view key, std::vector<const KeyTable*> tables,
+                                                  std::vector<std::string> allowed) const {
+  const toml::node* n = t_.get(key);
+  if (!n) return std::nullopt;
+  const auto* t = n->as_table();
+  const std::string first = tables.empty() || tables[0]->keys.empty() ? "" : tables[0]->keys[0].name;
+  if (!t) bad_type(key, *n, "a table, e.g. " + std::string(key) + " = { " + first + " = ... }");
+  return TableReader(*t, key_path(key), std::move(tables), std::move(allowed));
 }
 
 int TableReader::exactly_one(const std::vector<std::string>& keys) const {

@@ -53,6 +53,11 @@ class TableReader {
   // The allowed keys, their ranges, units and defaults from the section's key table
   // (key_table.hpp); the accessors below without a Range take them from it.
   TableReader(const toml::table& t, std::string path, const KeyTable& keys);
+  // A table whose keys several key tables declare (a section and its variant: a [[wall]] and its
+  // type's geometry); a key is looked up in them in order. `allowed` (default: every key of the
+  // tables) is what the table may hold.
+  TableReader(const toml::table& t, std::string path, std::vector<const KeyTable*> tables,
+              std::vector<std::string> allowed = {});
 
   const toml::table& table() const { return t_; }
   const std::string& path() const { return path_; }
@@ -72,6 +77,7 @@ class TableReader {
                                   std::size_t min_count = 0) const;
 
   // From the key table (a reader made with one; std::logic_error for an undeclared key).
+  const std::string& unit_of(std::string_view key) const;
   real_t number(std::string_view key) const;
   std::optional<real_t> opt_number(std::string_view key) const;
   real_t number_or_default(std::string_view key) const;  // the table's default when absent
@@ -91,11 +97,16 @@ class TableReader {
   std::optional<Vec3> opt_vec3(std::string_view key, std::string_view unit) const;
   std::vector<std::string> string_list(std::string_view key) const;  // absent: empty
   std::optional<TableReader> opt_table(std::string_view key, std::vector<std::string> allowed) const;
+  // A sub-table read through its key tables (the keys of `tables[0]` name the example).
+  std::optional<TableReader> opt_table(std::string_view key, std::vector<const KeyTable*> tables,
+                                       std::vector<std::string> allowed = {}) const;
 
   // Exactly one of `keys` must be present; returns its index.
   int exactly_one(const std::vector<std::string>& keys) const;
   // At most one; -1 when none.
   int at_most_one(const std::vector<std::string>& keys) const;
+
+  const KeySpec& spec(std::string_view key) const;
 
   [[noreturn]] void fail_missing(std::string_view key, std::string_view expected) const;
   [[noreturn]] void fail(std::string_view key, std::string_view problem) const;  // at the key's value
@@ -106,11 +117,9 @@ class TableReader {
   [[noreturn]] void bad_type(std::string_view key, const toml::node& n, std::string_view expected) const;
   real_t to_number(std::string_view key, const toml::node& n, Range r, std::string_view unit) const;
 
-  const KeySpec& spec(std::string_view key) const;
-
   const toml::table& t_;
   std::string path_;
-  const KeyTable* keys_ = nullptr;
+  std::vector<const KeyTable*> keys_;
 };
 
 // Number of a node as a real; nullopt when it is neither an integer nor a float.
