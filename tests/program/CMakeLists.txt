@@ -73,3 +73,7 @@ add_test(NAME program_blowup
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blowup_test.sh $<TARGET_FILE:granum> ${CMAKE_CURRENT_SOURCE_DIR}/cases
                  ${CMAKE_CURRENT_BINARY_DIR}/blowup_work)
 set_tests_properties(program_blowup PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
+
+# the key tables of [[wall]], [[particles]] and [[stage]] are what their readers accept
+granum_test(program_object_keys unit object_keys_test.cpp)
+target_link_libraries(program_object_keys PRIVATE granum::app)
