@@ -303,6 +303,13 @@ TEST(ObjectKeys, AKeyOfAnotherVariantNamesTheVariantsKeys) {
   EXPECT_NE(error_of({"particles[4].radius=1e-3"}).find("unknown key 'particles[4].radius'"), std::string::npos);
 }
 
+// the stage reader takes EndKind from the position of the key in its table
+TEST(ObjectKeys, TheEndConditionsAreInTheOrderOfEndKind) {
+  const auto ends = stage_end_keys().names();
+  ASSERT_EQ(ends.size(), static_cast<std::size_t>(EndKind::poured) + 1);
+  for (std::size_t k = 0; k < ends.size(); ++k) EXPECT_EQ(ends[k], to_string(static_cast<EndKind>(k)));
+}
+
 TEST(ObjectKeys, GranumKeysPrintsASectionWithItsVariants) {
   std::vector<std::string> wall;
   for (const KeyTable* t : all_key_tables())
