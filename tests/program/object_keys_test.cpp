@@ -1,8 +1,8 @@
-// The key tables of [[wall]], [[particles]] and [[stage]] (object_keys.cpp) are the readers' own:
-// every declared key is accepted where its table applies, a number out of the table's range is
-// refused with the table's range and unit, and a key no table declares is refused, at every
-// section, variant and sub-table. A reader that checked a range or a unit of its own, or a table
-// that declared a key its reader does not take, fails here.
+// The key tables of [[wall]], [[particles]] and [[stage]] (wall_keys.cpp, particles_keys.cpp,
+// stage_keys.cpp) are the readers' own: every declared key is accepted where its table applies, a
+// number out of the table's range is refused with the table's range and unit, and a key no table
+// declares is refused, at every section, variant and sub-table. A reader that checked a range or a unit of its own, or
+// a table that declared a key its reader does not take, fails here.
 #include <gtest/gtest.h>
 
 #include <cstdint>

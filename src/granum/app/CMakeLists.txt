@@ -8,7 +8,9 @@ add_library(granum_app
   wall_reader.cpp
   particles_reader.cpp
   stage_reader.cpp
-  object_keys.cpp
+  wall_keys.cpp
+  particles_keys.cpp
+  stage_keys.cpp
   model_keys.cpp
   particle_insertion.cpp
   case_builder.cpp

@@ -15,7 +15,7 @@ const KeyTable& material_pair_keys();
 const KeyTable& output_keys();
 const KeyTable& track_keys();
 
-// [[wall]] (object_keys.cpp): the common keys, one table per type, the motion keys (also of a
+// [[wall]] (wall_keys.cpp): the common keys, one table per type, the motion keys (also of a
 // stage's [stage.walls.NAME]) and the motion's sub-tables.
 const KeyTable& wall_keys();
 const KeyTable& wall_plane_keys();
@@ -26,7 +26,8 @@ const KeyTable& wall_motion_keys();
 const KeyTable& wall_velocity_table_keys();
 const KeyTable& wall_servo_keys();
 
-// [[particles]]: the source keys, the keys of each kind of source, and the sub-tables.
+// [[particles]] (particles_keys.cpp): the source keys, the keys of each kind of source, and the
+// sub-tables.
 const KeyTable& particles_keys();
 const KeyTable& particles_import_keys();  // file and dump
 const KeyTable& particles_dump_keys();
@@ -41,8 +42,8 @@ const KeyTable& distribution_sieve_keys();
 const KeyTable& distribution_mixture_keys();
 const KeyTable& distribution_fraction_keys();  // fractions = [{ ... }, ...]
 
-// [[stage]]: the common keys, the end conditions, the keys of a conditional end and the end
-// conditions' sub-tables.
+// [[stage]] (stage_keys.cpp): the common keys, the end conditions, the keys of a conditional end
+// and the end conditions' sub-tables.
 const KeyTable& stage_keys();
 const KeyTable& stage_end_keys();
 const KeyTable& stage_condition_keys();

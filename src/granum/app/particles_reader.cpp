@@ -1,6 +1,6 @@
 // The reader of a [[particles]] block: its source (file, dump, lattice, random), the keys of that
 // kind of source, and the sub-tables (lattice, region, cylinder, diameter_distribution); every
-// key, range, unit and default comes from the key tables of object_keys.cpp.
+// key, range, unit and default comes from the key tables of particles_keys.cpp.
 #include <algorithm>
 #include <cmath>
 

@@ -1,6 +1,6 @@
 // The reader of a [[stage]]: its end condition, the keys of a conditional end, leveling, gravity
 // and the walls' motion from the stage on; every key, range, unit and default comes from the key
-// tables of object_keys.cpp.
+// tables of stage_keys.cpp.
 #include <algorithm>
 
 #include <fmt/format.h>

@@ -1,5 +1,5 @@
 // The reader of a [[wall]] and of a wall's motion (also a stage's [stage.walls.NAME]); every key,
-// range, unit and default comes from the key tables of object_keys.cpp.
+// range, unit and default comes from the key tables of wall_keys.cpp.
 #include <algorithm>
 #include <cmath>
 
