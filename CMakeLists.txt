@@ -30,6 +30,7 @@ add_library(granum_core
   src/granum/neighbor/neighbor_list.cpp
   src/granum/sim/simulation.cpp
   src/granum/sim/contact_forces.cpp
+  src/granum/sim/bond_forces.cpp
   src/granum/generate/size_distribution.cpp
   src/granum/generate/insertion.cpp
   src/granum/generate/pour.cpp

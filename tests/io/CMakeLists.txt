@@ -1,6 +1,8 @@
 # io tests (ParaView read-back, checkpoints, import)
 granum_test(io_checkpoint unit checkpoint_test.cpp)
 target_link_libraries(io_checkpoint PRIVATE granum::io)
+granum_test(io_bond_checkpoint unit bond_checkpoint_test.cpp)
+target_link_libraries(io_bond_checkpoint PRIVATE granum::io)
 granum_test(io_particles unit particle_io_test.cpp)
 target_link_libraries(io_particles PRIVATE granum::io)
 

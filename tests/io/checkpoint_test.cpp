@@ -224,9 +224,9 @@ TEST_F(CheckpointRun, ForeignFilesAreRefusedWithClearMessages) {
   std::string wrong_magic = good;
   wrong_magic[6] = 'X';
   EXPECT_NE(message(wrong_magic).find("not a granum checkpoint"), std::string::npos);
-  std::string v3 = good;  // a future format version (this granum writes 2 and reads 1 and 2)
-  v3[8] = 3;
-  EXPECT_NE(message(v3).find("version 3"), std::string::npos) << message(v3);
+  std::string v4 = good;  // a future format version (this granum writes 3 and reads 1 to 3)
+  v4[8] = 4;
+  EXPECT_NE(message(v4).find("version 4"), std::string::npos) << message(v4);
   EXPECT_NE(message(good.substr(0, good.size() / 2)).find("truncated"), std::string::npos);
   EXPECT_NE(message(good + "x").find("unexpected bytes"), std::string::npos);
   std::string flipped = good;

@@ -1,4 +1,4 @@
-// Checkpoint file, format version 2 (docs/output.md, "Checkpoints"):
+// Checkpoint file, format version 3 (docs/output.md, "Checkpoints"):
 //
 //   offset  size  field
 //        0     8  magic "GRANUMCK"
@@ -15,6 +15,9 @@
 // sections are skipped, so a later minor addition does not break older readers. Version 2 adds
 // LAWX (limit_damping) and THIS (the incremental tangential models' scalars, pairs in PHIS order
 // then walls in WHIS order); a version-1 file is read with both at their defaults (off, 0).
+// Version 3 adds BOND (the parallel-bond table in row order: ids, stiffnesses, radius,
+// strengths, criterion, state, carried force and moments, last normal); a file without it has
+// no bonds.
 #include "granum/io/checkpoint.hpp"
 
 #include <algorithm>
@@ -34,7 +37,7 @@ namespace granum::io {
 namespace {
 
 constexpr char kMagic[8] = {'G', 'R', 'A', 'N', 'U', 'M', 'C', 'K'};
-constexpr std::uint32_t kVersion = 2;
+constexpr std::uint32_t kVersion = 3;
 constexpr std::uint32_t kOldestVersion = 1;
 constexpr std::size_t kHeader = 32;
 
@@ -451,6 +454,30 @@ void write_checkpoint(const std::filesystem::path& path, const sim::Simulation& 
     for (const auto& h : wh) write_tangential(w, h.h.t);
     secs.emplace_back(tag("THIS"), std::move(w.buf));
   }
+  {
+    Writer w;
+    const sim::BondTable& b = sim.bonds();
+    w.u64(b.size());
+    for (std::size_t r = 0; r < b.size(); ++r) {
+      w.i64(b.id_i[r]);
+      w.i64(b.id_j[r]);
+      w.f64(b.kn[r]);
+      w.f64(b.ks[r]);
+      w.f64(b.rb[r]);
+      w.f64(b.sigma_c[r]);
+      w.f64(b.tau_c[r]);
+      w.u8(b.criterion[r]);
+      w.u8(b.intact[r]);
+      w.u8(b.mode[r]);
+      w.i64(b.break_step[r]);
+      w.f64(b.load[r].fn);
+      w.vec(b.load[r].fs);
+      w.f64(b.load[r].mn);
+      w.vec(b.load[r].ms);
+      w.vec(b.load[r].n);
+    }
+    secs.emplace_back(tag("BOND"), std::move(w.buf));
+  }
 
   Writer out;
   out.buf.append(kMagic, sizeof kMagic);
@@ -645,6 +672,41 @@ void restore_parsed(const Parsed& f, sim::Simulation& sim) {
     finish(rt);
   }
 
+  // --- BOND (version 3)
+  sim::BondTable bonds;
+  if (f.sections.count(tag("BOND"))) {
+    Reader rb = section(f, "BOND");
+    constexpr std::size_t kBondRec = 16 + 5 * 8 + 3 + 8 + 8 + 24 + 8 + 24 + 24;
+    const std::size_t nb = rb.count(kBondRec, "bonds");
+    for (std::size_t k = 0; k < nb; ++k) {
+      const ident_t a = rb.i64(), b = rb.i64();
+      const double kn = rb.f64(), ks = rb.f64(), rad = rb.f64(), sc = rb.f64(), tc = rb.f64();
+      const std::uint8_t crit = rb.u8(), intact = rb.u8(), mode = rb.u8();
+      const std::int64_t brk = rb.i64();
+      contact::bond::BondLoad ld;
+      ld.fn = rb.f64();
+      ld.fs = rb.vec();
+      ld.mn = rb.f64();
+      ld.ms = rb.vec();
+      ld.n = rb.vec();
+      const std::string which = "bond (" + std::to_string(a) + ", " + std::to_string(b) + ")";
+      if (!(a < b) || !known(a) || !known(b)) rb.fail(which + " between unknown grains");
+      if (!(kn > 0) || !(ks > 0) || !(rad > 0) || !(sc > 0) || !(tc > 0) || !std::isfinite(kn) || !std::isfinite(ks) ||
+          !std::isfinite(rad))
+        rb.fail(which + " has an invalid stiffness, radius or strength");
+      if (crit > 1 || intact > 1 || mode > 3 || (intact == 1) != (mode == 0))
+        rb.fail(which + " has an invalid criterion, state or break mode");
+      if (!std::isfinite(ld.fn) || !std::isfinite(ld.mn) || !isfinite(ld.fs) || !isfinite(ld.ms) || !isfinite(ld.n))
+        rb.fail(which + " has a non-finite force or moment");
+      bonds.push_back(a, b, kn, ks, rad, sc, tc, static_cast<contact::bond::Criterion>(crit));
+      bonds.intact.back() = intact;
+      bonds.mode.back() = mode;
+      bonds.break_step.back() = brk;
+      bonds.load.back() = ld;
+    }
+    finish(rb);
+  }
+
   // --- everything checked: apply
   std::vector<ident_t> old;
   old.reserve(sim.particles().n_owned());
@@ -679,6 +741,7 @@ void restore_parsed(const Parsed& f, sim::Simulation& sim) {
   sim.set_dt(dt);
   sim.set_gravity(gravity);
   sim.restore_history(std::move(ph), std::move(wh));
+  sim.restore_bonds(std::move(bonds));
   sim.set_time(time, step);
 }
 

@@ -157,6 +157,7 @@ void Simulation::rebuild() {
   x_at_rebuild_.assign(p_.x.begin(), p_.x.begin() + static_cast<std::ptrdiff_t>(n));
   wall_at_rebuild_.resize(nw);
   for (std::size_t w = 0; w < nw; ++w) wall_at_rebuild_[w] = walls_[w].displacement;
+  resolve_bonds();  // slots changed with the reorder; bond rows are kept by id key
   need_rebuild_ = false;
   ++diag_.rebuilds;
 }
@@ -291,6 +292,21 @@ void Simulation::gather(bool kick) {
       f += wc_.f[r];
       t += wc_.t[r];
     }
+    if (!bonds_.start.empty()) {  // bond rows, by partner id; not counted as contacts
+      for (std::int64_t s = bonds_.start[k]; s < bonds_.start[k + 1]; ++s) {
+        const std::int64_t ref = bonds_.refs[static_cast<std::size_t>(s)];
+        const auto r = static_cast<std::size_t>(ref >> 1);
+        if (!bonds_.intact[r]) continue;
+        if (ref & 1) {
+          f -= bonds_.f[r];
+          t += bonds_.t_j[r];
+        } else {
+          f += bonds_.f[r];
+          t += bonds_.t_i[r];
+        }
+      }
+    }
+    if (!ext_.empty()) f += ext_[k];
     if (alpha > 0) {
       f = integrate::local_damping(f, p_.v[k], alpha);
       t = integrate::local_damping(t, p_.omega[k], alpha);

@@ -8,8 +8,8 @@
 // contact ends, its history ends with it. At a rebuild the history of touching rows is carried
 // to the new rows by id key.
 //
-// Room for parallel bonds: a bond table keyed by the same id pair will sit beside these; a bonded
-// pair's row is then skipped by the contact kernel until the bond breaks.
+// Parallel bonds sit beside these in a bond table keyed by the same id pair (bond_table.hpp); the
+// contact rows act in parallel with them whenever a bonded pair touches.
 #pragma once
 #include <cstdint>
 #include <vector>

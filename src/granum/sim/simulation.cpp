@@ -77,6 +77,7 @@ void Simulation::step() {
   if (neighbor_update_due(moved)) rebuild();  // neighbour list and rows, history kept by id key
   pair_forces();                              // particle-particle rows
   wall_forces();                              // particle-wall rows and wall totals
+  bond_forces(true);                          // parallel-bond rows (not from the Verlet list)
   gather(true);  // per-grain sums in fixed order, gravity, local damping; then, in the same
                  // pass, second_half: half kick, blow-up checks
   time_ += cfg_.dt;
@@ -89,6 +90,7 @@ void Simulation::compute_forces() {
   rebuild();
   pair_forces();
   wall_forces();
+  bond_forces(false);
   gather(false);
   forces_valid_ = true;
 }

@@ -7,6 +7,7 @@
 #include "granum/contact/contact_law.hpp"
 #include "granum/core/domain.hpp"
 #include "granum/neighbor/neighbor_list.hpp"
+#include "granum/sim/bond_table.hpp"
 #include "granum/sim/contact_table.hpp"
 #include "granum/state/material.hpp"
 #include "granum/state/particle_store.hpp"
@@ -106,6 +107,22 @@ class Simulation {
   std::vector<SavedWallHistory> saved_wall_history() const;
   void restore_history(std::vector<SavedPairHistory> pairs, std::vector<SavedWallHistory> walls);
 
+  // Parallel bonds (sim/bond_forces.cpp, contact/bond/parallel_bond.hpp). Bonds every pair of
+  // owned grains whose surface gap is <= gap_tolerance [m] (touching and overlapping pairs too)
+  // and that has no bond row yet (a bond, once broken, is never re-created). The new bonds are
+  // force- and moment-free. Returns the number created. Throws std::invalid_argument on bad
+  // parameters.
+  std::int64_t create_bonds(const BondParams& params, real_t gap_tolerance);
+  const BondTable& bonds() const { return bonds_; }
+  BondCounts bond_counts() const;
+  real_t bond_energy() const;  // elastic energy stored in intact bonds [J], summed in table order
+  // Bond table from a checkpoint (rows as saved); slots are resolved at the next rebuild.
+  void restore_bonds(BondTable t);
+
+  // A constant external force [N] on one grain, added in gather() before local damping (a load
+  // applied by a test or protocol). A zero force removes it.
+  void set_external_force(ident_t id, const Vec3& f);
+
   // Evaluates forces for the current state without moving anything (needed once before the first
   // step; step() calls it by itself).
   void compute_forces();
@@ -118,6 +135,8 @@ class Simulation {
   bool neighbor_update_due(real_t moved) const;
   void pair_forces();
   void wall_forces();
+  void bond_forces(bool increment);              // increment: advance the bonds over dt (else only rotate)
+  void resolve_bonds();                          // slots of bond rows and external forces, gather lists
   void gather(bool kick);                        // kick: and second_half (half kick, blow-up checks), in one pass
   void check_step(real_t vmax2, int bad) const;  // second_half's blow-up checks
   [[noreturn]] void blow_up(const std::string& what) const;
@@ -142,6 +161,9 @@ class Simulation {
   bool prepared_ = false;
   bool need_rebuild_ = true;
   bool forces_valid_ = false;
+  BondTable bonds_;
+  std::vector<std::pair<ident_t, Vec3>> ext_by_id_;  // external forces, sorted by id
+  std::vector<Vec3> ext_;                            // per slot; empty when there are none
   std::vector<SavedPairHistory> pending_pairs_;
   std::vector<SavedWallHistory> pending_walls_;
 };
