@@ -28,6 +28,12 @@ add_test(NAME program_restart_oedometer
                  ${CMAKE_CURRENT_BINARY_DIR}/restart_oedometer_work)
 set_tests_properties(program_restart_oedometer PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 600)
 
+# the same with parallel bonds ([bonds]: bond table, strengths and broken bonds through the checkpoint)
+add_test(NAME program_restart_bonds
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.sh $<TARGET_FILE:granum> ${CMAKE_CURRENT_SOURCE_DIR}/cases/bonds_restart.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/restart_bonds_work)
+set_tests_properties(program_restart_bonds PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 600)
+
 # the examples run and write their outputs (Chung & Ooi within 1 % of Hertz theory)
 add_test(NAME program_examples
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_examples.sh $<TARGET_FILE:granum> ${PROJECT_SOURCE_DIR}/examples

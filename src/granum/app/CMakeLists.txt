@@ -2,6 +2,7 @@
 add_library(granum_app
   toml_reader.cpp
   key_table.cpp
+  bond_section.cpp
   case_keys.cpp
   case_parser.cpp
   section_readers.cpp

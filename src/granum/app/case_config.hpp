@@ -13,6 +13,7 @@
 
 #include "granum/contact/contact_law.hpp"
 #include "granum/core/domain.hpp"
+#include "granum/sim/bond_table.hpp"
 #include "granum/state/material.hpp"
 #include "granum/walls/wall.hpp"
 
@@ -179,6 +180,14 @@ struct OutputSpec {
   real_t progress_every = 5;  // [s] of wall clock between plain progress lines
 };
 
+// [bonds] (bond_section.hpp): parallel bonds created at the start of a stage.
+struct BondSpec {
+  sim::BondParams params;    // the strengths' seed is [simulation] seed
+  real_t gap_tolerance = 0;  // [m]
+  std::string at_stage;      // bonds are created at the start of this stage
+  std::string where;
+};
+
 struct CaseConfig {
   std::string name;  // file stem
   std::string path;  // as given
@@ -199,6 +208,7 @@ struct CaseConfig {
   // the lab tests of the case, one per registered section present ([oedometer], ...)
   std::vector<std::shared_ptr<protocol::LabTestSpec>> lab_tests;
   std::vector<TrackSpec> tracks;
+  std::optional<BondSpec> bonds;
 };
 
 std::string to_string(EndKind k);

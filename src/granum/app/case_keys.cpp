@@ -1,4 +1,5 @@
 #include "granum/app/case_keys.hpp"
+#include "granum/app/bond_section.hpp"
 
 #include <cstdint>
 
@@ -33,7 +34,8 @@ const KeyTable& simulation_keys() {
           {"gravity", KeyType::vec3, "m/s^2", {}, {}, "[0, 0, -9.81]", "gravitational acceleration"},
           {"skin", KeyType::number, "m", Range::non_negative(), 0, "0 (= 0.2 R_min)", "neighbour-list skin"},
           {"local_damping", KeyType::number, "-", Range::closed_open(0, 1), 0, "",
-           "PFC local non-viscous damping alpha (0.7 in Potyondy & Cundall (2004), Int. J. Rock Mech. Min. Sci., for quasi-static loading; docs/references.md)"},
+           "PFC local non-viscous damping alpha (0.7 in Potyondy & Cundall (2004), Int. J. Rock Mech. Min. Sci., for "
+           "quasi-static loading; docs/references.md)"},
           {"max_overlap", KeyType::number, "-", Range::open_closed(0, 1), 0.1, "",
            "blow-up when an overlap exceeds this fraction of the smaller radius"},
           {"seed", KeyType::integer, "-", Range::closed(0, 9.2e18), 1, "",
@@ -328,6 +330,7 @@ const KeyTable& material_pair_keys() {
 std::vector<const KeyTable*> all_key_tables() {
   std::vector<const KeyTable*> out{&simulation_keys(),    &domain_keys(), &contact_keys(), &material_keys(),
                                    &material_pair_keys(), &output_keys(), &track_keys()};
+  out.push_back(&bond_keys());
   for (const auto& m : protocol::lab_tests()) out.push_back(&m.keys());
   return out;
 }

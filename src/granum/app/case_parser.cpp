@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "granum/app/bond_section.hpp"
 #include "granum/app/case_keys.hpp"
 #include "granum/app/section_readers.hpp"
 #include "granum/app/toml_reader.hpp"
@@ -200,7 +201,7 @@ CaseConfig parse_tree(toml::table& root, const std::string& text, const std::str
   for (const auto& ov : overrides) apply_override(root, ov);
 
   std::vector<std::string> top_keys{"title", "simulation", "domain", "contact", "material", "material_pair",
-                                    "wall",  "particles",  "stage",  "output",  "track"};
+                                    "wall",  "particles",  "stage",  "output",  "track",    "bonds"};
   for (const auto& m : protocol::lab_tests()) top_keys.push_back(m.section);
   const TableReader top(root, "", top_keys);
   c.title = top.opt_string("title").value_or("");
@@ -327,6 +328,8 @@ CaseConfig parse_tree(toml::table& root, const std::string& text, const std::str
       stage_names.push_back(c.stages[j].name);
     }
   }
+
+  c.bonds = read_bond_section(root, c.simulation.seed, stage_names, c.stages.front().name);
 
   const auto sources = table_array(root, "particles");
   if (sources.empty())

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "granum/app/blowup_report.hpp"
+#include "granum/app/bond_section.hpp"
 #include "granum/app/case_parser.hpp"
 #include "granum/app/json_writer.hpp"
 #include "granum/app/particle_insertion.hpp"
@@ -95,6 +96,7 @@ protocol::LabContext Runner::lab_context() {
 std::string Runner::series_header_all() const {
   std::string h = series_header(*b_.sim);
   for (const auto& l : labs_) h += l->series_header();
+  if (c_.bonds) h += bond_series_header();
   return h;
 }
 
@@ -217,6 +219,8 @@ void Runner::begin_stage() {
   st_.stages.push_back(r);
   if (s.remove_above) level(s);
   const std::int64_t added = insert_sources(c_, sim, s.name);
+  const std::int64_t bonded = create_stage_bonds(c_.bonds, sim, s.name);  // after the stage's grains
+  if (bonded >= 0) event("bonds", fmt::format("created {} parallel bonds", bonded));
   if (st_.stage == 0) start_pours("");  // pours without a stage begin with the first
   start_pours(s.name);
   for (const auto& m : s.walls)
@@ -404,6 +408,7 @@ void Runner::series_row() {
     auto x = lab_context();
     for (const auto& l : labs_) row += l->series_columns(x);
   }
+  if (c_.bonds) row += bond_series_columns(sim);
   series_.add_row(row);
   track_rows();
 }
