@@ -3,6 +3,10 @@ granum_test(program_case_parser unit case_parser_test.cpp)
 target_link_libraries(program_case_parser PRIVATE granum::app)
 target_compile_definitions(program_case_parser PRIVATE GRANUM_PROGRAM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
+granum_test(program_bond_section unit bond_section_test.cpp)
+target_link_libraries(program_bond_section PRIVATE granum::app)
+target_compile_definitions(program_bond_section PRIVATE GRANUM_PROGRAM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
 granum_test(program_runner unit runner_test.cpp)
 target_link_libraries(program_runner PRIVATE granum::app)
 target_compile_definitions(program_runner PRIVATE GRANUM_PROGRAM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

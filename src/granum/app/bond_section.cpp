@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "granum/app/case_parser.hpp"
@@ -141,6 +142,12 @@ std::optional<BondSpec> read_bond_section(const toml::table& root, std::uint64_t
 std::int64_t create_stage_bonds(const std::optional<BondSpec>& spec, sim::Simulation& sim, const std::string& stage) {
   if (!spec || spec->at_stage != stage) return -1;
   return sim.create_bonds(spec->params, spec->gap_tolerance);
+}
+
+real_t bond_step(const sim::BondParams& p, real_t r, real_t rho) {
+  const real_t m = rho * 4.0 / 3.0 * pi * r * r * r;
+  const real_t rb = p.lambda * r;
+  return std::sqrt(m / (p.kn * pi * rb * rb));
 }
 
 std::string bond_series_header() {

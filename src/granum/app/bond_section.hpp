@@ -27,6 +27,11 @@ std::optional<BondSpec> read_bond_section(const toml::table& root, std::uint64_t
 // created, or -1 when the bonds belong to another stage.
 std::int64_t create_stage_bonds(const std::optional<BondSpec>& spec, sim::Simulation& sim, const std::string& stage);
 
+// Time scale of one bond on the smallest grain of radius r [m] and density rho [kg/m^3]:
+// sqrt(m / (kb_n A)) [s], m = rho 4/3 pi r^3, A = pi (lambda r)^2. The Rayleigh step does not see
+// the bonds; a step above about 0.3 of this one may blow up (a grain holds several bonds).
+real_t bond_step(const sim::BondParams& p, real_t r, real_t rho);
+
 // series.csv columns of a case with [bonds] (docs/output.md): intact bonds, bonds broken in
 // tension and in shear (counts), elastic energy stored in intact bonds [J].
 std::string bond_series_header();

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "granum/app/bond_section.hpp"
 #include "granum/app/initial_overlaps.hpp"
 #include "granum/app/particle_insertion.hpp"
 #include "granum/app/preflight.hpp"
@@ -294,6 +295,7 @@ BuiltCase build_case(const CaseConfig& c, const BuildOptions& opt) {
   }
   b.warnings = unit_warnings(c);  // first: a unit slip is the likely cause of what follows
   b.dt_rayleigh = std::numeric_limits<real_t>::max();
+  real_t dt_bond = std::numeric_limits<real_t>::max();  // [bonds] (bond_section.hpp)
   for (const auto& s : c.sources) {
     // requests that cannot be placed are refused before any work (initial_overlaps.hpp)
     if (s.pour)
@@ -301,6 +303,10 @@ BuiltCase build_case(const CaseConfig& c, const BuildOptions& opt) {
     else if (s.kind == SourceKind::random)
       check_source_bounded(s, (4.0 / 3.0) * pi * mean_cube(s.r_min, s.r_max));
     b.dt_rayleigh = std::min(b.dt_rayleigh, source_rayleigh(c, s));
+    if (c.bonds && (s.kind == SourceKind::lattice || s.kind == SourceKind::random))
+      dt_bond =
+          std::min(dt_bond, bond_step(c.bonds->params, s.r_min,
+                                      c.materials[static_cast<std::size_t>(material_index(c, s.material))].m.density));
     if (s.kind == SourceKind::lattice)
       b.planned_particles += static_cast<std::int64_t>(s.counts[0]) * s.counts[1] * s.counts[2];
     else if (s.pour)
@@ -327,6 +333,11 @@ BuiltCase build_case(const CaseConfig& c, const BuildOptions& opt) {
         "{}: dt = {:.4g} s is {:.3g} of the Rayleigh step dt_R = {:.4g} s; practice is 0.1-0.3 dt_R, above that "
         "dense packings may blow up",
         ss.where_dt, b.dt, ratio, b.dt_rayleigh));
+  if (b.dt > 0.3 * dt_bond)
+    b.warnings.push_back(fmt::format(
+        "{}: dt = {:.4g} s is {:.3g} of the bonds' time scale sqrt(m / (kb_n A)) = {:.4g} s of the smallest grain "
+        "([bonds] normal_stiffness); above 0.3 of it bonded grains may blow up",
+        ss.where_dt, b.dt, b.dt / dt_bond, dt_bond));
 
   sim::SimulationConfig cfg;
   cfg.law = c.law;
