@@ -181,6 +181,31 @@ TEST(BondCreation, ByGapToleranceOnlyOnceAndNeverAgain) {
   EXPECT_DOUBLE_EQ(s.bonds().rb[0], 0.8 * R);
 }
 
+// A bonded grain removed from the run: its bonds end (mode `removed`, not counted as broken in
+// tension or shear) and the partner feels nothing more.
+TEST(BondRows, RemovedGrainEndsItsBonds) {
+  sim::Simulation s = make_sim(1e-7);
+  s.add_particle({0, R, 0, {0, 0, 0}, {}, {}});
+  s.add_particle({1, R, 0, {2 * R + 1e-9, 0, 0}, {0.1, 0, 0}, {}});
+  s.add_particle({2, R, 0, {0, 2 * R + 1e-9, 0}, {}, {}});
+  ASSERT_EQ(s.create_bonds(params(), 1e-8), 2);
+  s.run(10);
+  s.remove_particles({1});
+  s.run(1);
+  const sim::BondCounts c = s.bond_counts();
+  EXPECT_EQ(c.intact, 1);
+  EXPECT_EQ(c.removed, 1);
+  EXPECT_EQ(c.tension + c.shear, 0);
+  s.run(5);
+  // only the bond (0, 2) acts now: the two forces cancel exactly
+  const auto& p = s.particles();
+  const Vec3 f0 = p.force[static_cast<std::size_t>(p.slot_of(0))], f2 = p.force[static_cast<std::size_t>(p.slot_of(2))];
+  EXPECT_GT(norm(f0), 0);
+  EXPECT_EQ(f0.x, -f2.x);
+  EXPECT_EQ(f0.y, -f2.y);
+  EXPECT_EQ(f0.z, -f2.z);
+}
+
 sim::BondParams weak_params() {
   sim::BondParams b = params();
   b.tensile = {sim::StrengthKind::weibull, 2e5, 3};
