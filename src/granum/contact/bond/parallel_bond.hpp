@@ -62,23 +62,31 @@ struct BondLoad {
   Vec3 n;         // normal at the last evaluation (zero before the first)
 };
 
-// Rotates v by the rotation that takes unit a to unit b (the smallest one; Rodrigues with
-// axis a x b). For a == b it returns v exactly.
-GRANUM_INLINE Vec3 rotate_from_to(const Vec3& v, const Vec3& a, const Vec3& b) {
+// A rotation in Rodrigues form, v' = c v + a x v + g (u . v) u, built once and applied to both
+// carried vectors (one division, one sine and cosine per bond and step).
+struct Rotation {
+  Vec3 a, u;
+  real_t c = 1, g = 0;
+  GRANUM_INLINE Vec3 apply(const Vec3& v) const { return c * v + cross(a, v) + (g * dot(u, v)) * u; }
+};
+
+// The smallest rotation taking unit a to unit b (axis a x b); the identity, exactly, for a == b.
+GRANUM_INLINE Rotation rotation_from_to(const Vec3& a, const Vec3& b) {
   const Vec3 k = cross(a, b);  // sin(angle) * axis
-  const real_t c = dot(a, b);  // cos(angle)
   const real_t s2 = norm2(k);
-  if (s2 == 0) return v;
-  // v' = v c + (k x v) + k (k . v) (1 - c) / s^2
-  return c * v + cross(k, v) + (dot(k, v) * (1 - c) / s2) * k;
+  if (s2 == 0) return {};
+  const real_t c = dot(a, b);  // cos(angle)
+  return {k, k, c, (1 - c) / s2};
 }
 
-// Rotates v about unit axis n by angle phi [rad].
-GRANUM_INLINE Vec3 rotate_about(const Vec3& v, const Vec3& n, real_t phi) {
-  if (phi == 0) return v;
+// The rotation about unit axis n by angle phi [rad].
+GRANUM_INLINE Rotation rotation_about(const Vec3& n, real_t phi) {
+  if (phi == 0) return {};
   const real_t c = std::cos(phi), s = std::sin(phi);
-  return c * v + s * cross(n, v) + (dot(n, v) * (1 - c)) * n;
+  return {s * n, n, c, 1 - c};
 }
+
+GRANUM_INLINE Vec3 rotate_about(const Vec3& v, const Vec3& n, real_t phi) { return rotation_about(n, phi).apply(v); }
 
 // Kinematics of one bonded pair at one evaluation. The velocities are those of the middle of the
 // step (velocity Verlet: x_new = x_old + dt v), so the increments are taken in the mid-step
@@ -117,12 +125,13 @@ GRANUM_INLINE BondKinematics bond_kinematics(const Vec3& d, real_t dist, real_t 
 GRANUM_INLINE void update(BondLoad& b, const BondKinematics& k, const Section& s, real_t kn, real_t ks, real_t dt) {
   const Vec3& n = k.n;
   if (norm2(b.n) != 0) {
-    b.fs = rotate_from_to(b.fs, b.n, n);
-    b.ms = rotate_from_to(b.ms, b.n, n);
+    const Rotation tilt = rotation_from_to(b.n, n);
+    b.fs = tilt.apply(b.fs);
+    b.ms = tilt.apply(b.ms);
   }
-  const real_t spin = 0.5 * dot(k.w_i + k.w_j, k.n_mid) * dt;
-  b.fs = rotate_about(b.fs, n, spin);
-  b.ms = rotate_about(b.ms, n, spin);
+  const Rotation spin = rotation_about(n, 0.5 * dot(k.w_i + k.w_j, k.n_mid) * dt);
+  b.fs = spin.apply(b.fs);
+  b.ms = spin.apply(b.ms);
   // keep both exactly in the shear plane (round-off of the rotations)
   b.fs -= dot(b.fs, n) * n;
   b.ms -= dot(b.ms, n) * n;
