@@ -3,6 +3,10 @@ granum_test(program_case_parser unit case_parser_test.cpp)
 target_link_libraries(program_case_parser PRIVATE granum::app)
 target_compile_definitions(program_case_parser PRIVATE GRANUM_PROGRAM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
+granum_test(program_bond_section unit bond_section_test.cpp)
+target_link_libraries(program_bond_section PRIVATE granum::app)
+target_compile_definitions(program_bond_section PRIVATE GRANUM_PROGRAM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
 granum_test(program_runner unit runner_test.cpp)
 target_link_libraries(program_runner PRIVATE granum::app)
 target_compile_definitions(program_runner PRIVATE GRANUM_PROGRAM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
@@ -27,6 +31,12 @@ add_test(NAME program_restart_oedometer
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.sh $<TARGET_FILE:granum> ${CMAKE_CURRENT_SOURCE_DIR}/cases/oedometer_restart.toml
                  ${CMAKE_CURRENT_BINARY_DIR}/restart_oedometer_work)
 set_tests_properties(program_restart_oedometer PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 600)
+
+# the same with parallel bonds ([bonds]: bond table, strengths and broken bonds through the checkpoint)
+add_test(NAME program_restart_bonds
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.sh $<TARGET_FILE:granum> ${CMAKE_CURRENT_SOURCE_DIR}/cases/bonds_restart.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/restart_bonds_work)
+set_tests_properties(program_restart_bonds PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 600)
 
 # the examples run and write their outputs (Chung & Ooi within 1 % of Hertz theory)
 add_test(NAME program_examples

@@ -1,4 +1,5 @@
 #include "granum/app/case_keys.hpp"
+#include "granum/app/bond_section.hpp"
 
 #include <cstdint>
 
@@ -361,6 +362,7 @@ std::vector<const KeyTable*> all_key_tables() {
                                    &stage_wall_displacement_keys(),
                                    &output_keys(),
                                    &track_keys()};
+  out.push_back(&bond_keys());
   for (const auto& m : protocol::lab_tests()) out.push_back(&m.keys());
   return out;
 }
