@@ -33,6 +33,7 @@ add_library(granum_core
   src/granum/generate/size_distribution.cpp
   src/granum/generate/insertion.cpp
   src/granum/generate/pour.cpp
+  src/granum/generate/granule.cpp
   src/granum/measure/wall_load.cpp
   src/granum/measure/oedometer.cpp
   src/granum/measure/oedometer_analysis.cpp
@@ -41,7 +42,7 @@ add_library(granum_core
 )
 add_library(granum::core ALIAS granum_core)
 target_include_directories(granum_core PUBLIC src)
-target_link_libraries(granum_core PUBLIC OpenMP::OpenMP_CXX)
+target_link_libraries(granum_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt)
 target_compile_definitions(granum_core PUBLIC GRANUM_VERSION="${PROJECT_VERSION}")
 
 # I/O around the engine: ParaView output, checkpoints, particle import/export (src/granum/io).

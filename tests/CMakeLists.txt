@@ -16,6 +16,8 @@ granum_test(unit_core unit unit/core_test.cpp)
 granum_test(unit_neighbor unit unit/neighbor_test.cpp)
 granum_test(unit_generate unit unit/generate_test.cpp)
 granum_test(unit_blowup unit unit/blowup_test.cpp)
+granum_test(unit_sphere_wall unit unit/sphere_wall_test.cpp)
+granum_test(unit_granule unit unit/granule_test.cpp)
 
 
 add_subdirectory(verify)

@@ -75,6 +75,13 @@ Placed place_random(const state::ParticleStore& existing, const Region& region, 
         const Vec3 lo = region.lo + Vec3{r + gap, r + gap, r + gap}, hi = region.hi - Vec3{r + gap, r + gap, r + gap};
         if (hi.x < lo.x || hi.y < lo.y || hi.z < lo.z) break;
         x = {lo.x + u1 * (hi.x - lo.x), lo.y + u2 * (hi.y - lo.y), lo.z + u3 * (hi.z - lo.z)};
+      } else if (region.kind == Region::Kind::sphere) {
+        // uniform in the ball of radius rr: rho = rr u^(1/3), cos(theta) uniform in [-1, 1]
+        const real_t rr = region.radius - r - gap;
+        if (rr < 0) break;
+        const real_t rho = rr * std::cbrt(u1), ct = 2 * u2 - 1, st = std::sqrt(std::max<real_t>(0, 1 - ct * ct)),
+                     phi = 2 * pi * u3;
+        x = region.center + rho * Vec3{st * std::cos(phi), st * std::sin(phi), ct};
       } else {
         const real_t rr = region.radius - r - gap;
         const real_t h = region.height - 2 * (r + gap);

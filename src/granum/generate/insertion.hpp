@@ -1,5 +1,5 @@
-// Random sequential insertion of spheres without overlap into a region (a vertical cylinder or an
-// axis-aligned box), around grains already present. Grains that find no free place after
+// Random sequential insertion of spheres without overlap into a region (a vertical cylinder, an
+// axis-aligned box or a sphere), around grains already present. Grains that find no free place after
 // max_attempts tries are returned as left over, for a later batch once the earlier ones have
 // fallen (pouring). Positions come from the counter-based RNG keyed by (seed, stream, counter),
 // so a batch is the same whatever the thread count.
@@ -13,10 +13,10 @@
 namespace granum::generate {
 
 struct Region {
-  enum class Kind { box, cylinder } kind = Kind::box;
+  enum class Kind { box, cylinder, sphere } kind = Kind::box;
   Vec3 lo{}, hi{};    // box [m]
-  Vec3 center{};      // cylinder: axis point at the bottom of the region [m] (axis along +z)
-  real_t radius = 0;  // cylinder radius [m]
+  Vec3 center{};      // cylinder: axis point at the bottom of the region (axis along +z); sphere: centre [m]
+  real_t radius = 0;  // cylinder or sphere radius [m]
   real_t height = 0;  // cylinder height [m]
 };
 

@@ -585,7 +585,7 @@ void restore_parsed(const Parsed& f, sim::Simulation& sim) {
     walls::Wall& w = ws[k];
     w.name = rw.str();
     const std::uint8_t kind = rw.u8();
-    if (kind > static_cast<std::uint8_t>(walls::WallKind::cylinder))
+    if (kind > static_cast<std::uint8_t>(walls::WallKind::sphere))
       rw.fail("unknown wall kind " + std::to_string(kind));
     w.kind = static_cast<walls::WallKind>(kind);
     w.material = rw.i32();

@@ -254,6 +254,29 @@ void wall_mesh(const walls::Wall& wl, int index, const Vec3& lo, const Vec3& hi,
       }
       break;
     }
+    case walls::WallKind::sphere: {
+      // Latitude rings between the two poles (points base and base + 1); triangles at the poles,
+      // quads between rings.
+      constexpr int rings = kSegments / 2 - 1;
+      m.pts.push_back(wl.point - wl.radius * nrm);
+      m.pts.push_back(wl.point + wl.radius * nrm);
+      for (int i = 1; i <= rings; ++i) {
+        const real_t th = pi * i / (rings + 1);  // polar angle from the lower pole
+        for (int k = 0; k < kSegments; ++k) {
+          const real_t a = 2 * pi * k / kSegments;
+          m.pts.push_back(wl.point +
+                          wl.radius * (-std::cos(th) * nrm + std::sin(th) * (std::cos(a) * t1 + std::sin(a) * t2)));
+        }
+      }
+      auto ring = [&](int i, int k) { return base + 2 + static_cast<std::int64_t>(i) * kSegments + k % kSegments; };
+      for (int k = 0; k < kSegments; ++k) {
+        m.poly({base, ring(0, k + 1), ring(0, k)}, index);
+        for (int i = 0; i + 1 < rings; ++i)
+          m.poly({ring(i, k), ring(i, k + 1), ring(i + 1, k + 1), ring(i + 1, k)}, index);
+        m.poly({base + 1, ring(rings - 1, k), ring(rings - 1, k + 1)}, index);
+      }
+      break;
+    }
   }
 }
 

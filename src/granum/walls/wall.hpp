@@ -1,5 +1,6 @@
 // Rigid walls: an infinite plane, a finite circular plate (disk), the inner surface of a finite
-// cylinder, and an axis-aligned box (expanded into six planes when the case is read).
+// cylinder, the inner surface of a sphere (a spherical container), and an axis-aligned box
+// (expanded into six planes when the case is read).
 // A wall is a contact partner of infinite mass and radius (docs/models/walls.md): the same contact law
 // applies with R* = R_i and m* = m_i; it has its own material, which may be `rigid`.
 //
@@ -11,6 +12,11 @@
 //            else q = c + R_d (radial unit), g = |x - q| - r, n = (x - q)/|x - q|
 //   cylinder (axis point p, unit axis m, radius R_c, length L; inner surface, open ends):
 //            a = (x - p).m in [0, L], rho = |(x - p) - a m|;  g = R_c - rho - r,  n = -(radial unit)
+//   sphere   (centre c, radius R_s; inner surface, the grains inside):
+//            rho = |x - c|;  g = R_s - rho - r,  n = -(x - c)/rho  (towards the centre); the contact
+//            point is c + R_s (x - c)/rho. R* = R_i as for the cylinder (the wall's curvature is
+//            neglected: exact for R_s >> R_i, docs/models/walls.md). A grain at the very centre
+//            (rho = 0) is R_s - r from every point of the surface and has no contact.
 #pragma once
 #include <cmath>
 #include <limits>
@@ -21,7 +27,7 @@
 
 namespace granum::walls {
 
-enum class WallKind { plane, disk, cylinder };
+enum class WallKind { plane, disk, cylinder, sphere };
 
 // Prescribed motion: the wall translates with velocity v(t).
 //   fixed:       v = 0
@@ -61,9 +67,9 @@ struct Wall {
   std::string name;
   WallKind kind = WallKind::plane;
   int material = 0;
-  Vec3 point{};          // plane point, disk centre, cylinder axis start [m]
+  Vec3 point{};          // plane point, disk centre, cylinder axis start, sphere centre [m]
   Vec3 normal{0, 0, 1};  // plane normal into the domain, disk normal, cylinder axis (unit) [-]
-  real_t radius = 0;     // disk or cylinder radius [m]
+  real_t radius = 0;     // disk, cylinder or sphere radius [m]
   real_t length = 0;     // cylinder length along the axis [m]
   WallMotion motion;
 
@@ -114,6 +120,16 @@ struct Wall {
           return radius - r;
         }
         n = radial * (-1.0 / rho);
+        return radius - rho - r;
+      }
+      case WallKind::sphere: {
+        const Vec3 d = x - point;
+        const real_t rho = norm(d);
+        if (rho == 0) {
+          n = Vec3{};
+          return radius - r;
+        }
+        n = d * (-1.0 / rho);
         return radius - rho - r;
       }
     }
