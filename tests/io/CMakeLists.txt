@@ -25,3 +25,5 @@ set_tests_properties(io_plot PROPERTIES LABELS unit)
 add_test(NAME io_plot_oedometer COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/oedometer_plot_test.py
          ${PROJECT_SOURCE_DIR}/scripts/granum_plot.py)
 set_tests_properties(io_plot_oedometer PROPERTIES LABELS unit)
+granum_test(io_granule_file unit granule_file_test.cpp)
+target_link_libraries(io_granule_file PRIVATE granum::io)
