@@ -136,7 +136,7 @@ struct Build {
     mats.add(w);
     sim::SimulationConfig cfg;
     cfg.law = contact::ContactLawConfig::preset("linear");
-    const real_t big = 4 * rc;
+    const real_t big = 1.05 * rc;  // the cell list spans the domain: no wider than the container
     cfg.domain.lo = {-big, -big, -big};
     cfg.domain.hi = {big, big, big};
     cfg.gravity = {};
@@ -308,6 +308,9 @@ Granule build_granule(const GranuleSpec& spec) {
         ov = overlap_stats(s).mean;
         ok = ov < spec.growth_overlap;
       }
+      if (spec.log)
+        spec.log(fmt::format("grow s {:.4f} mean overlap {:.3g} mu {:g} steps {} ({})", next, ov, mu, b.steps,
+                             ok ? "relaxed" : "jammed"));
       if (ok) {
         scale = next;
         continue;
@@ -317,6 +320,9 @@ Granule build_granule(const GranuleSpec& spec) {
         b.run(s, chunk);
         ok = settled(ov);
       }
+      if (spec.log)
+        spec.log(fmt::format("final relaxation: mean overlap {:.3g} E_kin {:.3g} J mu {:g} steps {} ({})", ov,
+                             s.kinetic_energy(), mu, b.steps, ok ? "relaxed" : "jammed"));
       if (ok) break;
     }
     // 4. jammed at this scale: lower the friction and go on, or report. The solid fraction at

@@ -24,6 +24,7 @@
 // Deterministic for a seed: positions from the counter-based RNG, the DEM bitwise thread-independent.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -53,9 +54,10 @@ struct GranuleSpec {
   real_t local_damping = 0.7;    // PFC local damping during the build [-]
   // relaxation end: E_kin per primary below ke_tolerance * 0.5 k_n (overlap_bound r_min)^2 [-]
   real_t ke_tolerance = 1e-2;
-  std::int64_t max_steps = 2000000;  // time steps in all, then the build fails [-]
-  std::size_t parallel_min = 4096;   // as SimulationConfig::parallel_min (tests set 0)
-  bool strict = true;                // unreachable target: throw InputError; false: return with warnings
+  std::int64_t max_steps = 2000000;             // time steps in all, then the build fails [-]
+  std::size_t parallel_min = 4096;              // as SimulationConfig::parallel_min (tests set 0)
+  bool strict = true;                           // unreachable target: throw InputError; false: return with warnings
+  std::function<void(const std::string&)> log;  // progress lines (each growth step, jam), if set
 
   static state::Material default_material();
 };
