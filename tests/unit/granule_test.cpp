@@ -134,3 +134,22 @@ TEST(GapPairs, MatchesBruteForceOnALattice) {
   EXPECT_EQ(gap_pairs(x, r, 0.02).size(), 3u * 5 * 5 * 4);
   EXPECT_EQ(gap_pairs(x, r, 0.001).size(), 0u);
 }
+
+TEST(Granule, SizeDistributionAndPorosityGiveTheCount) {
+  // primaries uniform by volume in [d, 1.5 d] drawn until the solid volume (1 - phi) pi D^3 / 6:
+  // the realised solid volume is exact, the size ratio kept, the count near V_solid / E[V]
+  GranuleSpec s = small_spec(0.45);
+  s.count = 0;
+  const real_t d = 0.16e-3;
+  s.sizes = SizeDistribution::uniform_volume(d, 1.5 * d);
+  const Granule g = build_granule(s);
+  print("polydisperse, phi 0.45", g);
+  real_t v = 0, r_min = 1, r_max = 0;
+  for (real_t r : g.radius) v += 4.0 / 3.0 * pi * r * r * r, r_min = std::min(r_min, r), r_max = std::max(r_max, r);
+  EXPECT_NEAR(v / (0.55 * pi / 6 * 8e-9), 1.0, 1e-12);
+  EXPECT_LE(r_max / r_min, 1.5 * (1 + 1e-9));
+  const real_t expect = 0.55 * 8e-9 / s.sizes->mean_d3();
+  EXPECT_NEAR(static_cast<real_t>(g.x.size()), expect, 0.1 * expect);
+  EXPECT_NEAR(g.porosity, 0.45, 1e-12);
+  EXPECT_EQ(g.bond_pairs, brute_pairs(g, s.gap_tolerance));
+}
