@@ -138,4 +138,25 @@ TEST(OedometerLattice, ServoHoldsTargetPressure) {
   EXPECT_NEAR(stress_of_displacement(u) / target, 1.0, 0.02);
 }
 
+// accel_time: the plate's speed grows by v_max dt / accel_time per step from rest (it approaches a
+// sample it does not touch at v_max, so the ramp alone sets its speed).
+TEST(OedometerLattice, ServoSpeedRampsOverAccelTime) {
+  auto st = make_stack(0.5);
+  auto& s = st.sim;
+  auto& top = s.walls()[static_cast<std::size_t>(st.cell.top)];
+  top.point.z += 50e-6;  // 50 um above the stack: nothing touches for the whole ramp
+  s.invalidate_neighbors();
+  const real_t v_max = 0.01, t_ramp = 200 * s.dt();
+  protocol::PressureServoConfig c{st.cell.top, st.cell.area, 0.5, v_max};
+  c.accel_time = t_ramp;
+  protocol::PressureServo servo(c);
+  for (int k = 1; k <= 300; ++k) {
+    servo.update(s, 100e3);
+    const real_t v = -top.motion.velocity.z;  // into the sample
+    const real_t want = std::min(v_max, k * v_max * s.dt() / t_ramp);
+    ASSERT_NEAR(v / want, 1.0, 1e-9) << "step " << k;
+    s.step();
+  }
+}
+
 }  // namespace

@@ -4,8 +4,9 @@
 #    oedometer.target_pressure changes the test itself;
 #  - every step settled: p_top within pressure_tolerance of its target, and the plate's strain rate
 #    over the last settle_window below settlement_rate, both read back from series.csv;
-#  - seating does not disturb the sample: the coordination number never falls more than 10 %
-#    below its value at the seat's start (series.csv);
+#  - seating does not disturb the sample: the coordination number, averaged over settle_window,
+#    never falls more than 10 % below its value at the seat's start (series.csv, run.json);
+#  - a sample that is still settling when the plate is seated gets a warning;
 #  - e0 and u at the target from the seated plate gap (series.csv), against run.json;
 #  - no pressure drop flagged in an unloading stage;
 #  - a test that misses its target exits 5 with status "incomplete".
@@ -42,9 +43,18 @@ R, tol, rate, win = cfg["radius"], cfg["pressure_tolerance"], cfg["settlement_ra
 A = math.pi * R * R
 seat = stages["seat"]
 k0, k1 = at(seat["t_start"]), at(seat["t_end"])
-zmin = min(z[k0:k1 + 1])
+# the coordination's least mean over consecutive settle_window blocks from the seat's start (a
+# slip's pulse opens ~10 nm contacts for a fraction of a block; docs/oedometer.md)
+blocks, b0 = [], k0
+for k in range(k0, k1 + 1):
+    if t[k] - t[b0] >= win - 1e-12:
+        blocks.append(sum(z[b0:k]) / (k - b0))
+        b0 = k
+zmin = min(blocks) if blocks else z[k0]
 if zmin < 0.9 * z[k0]:
     fail.append(f"seating: coordination fell from {z[k0]:.4f} to {zmin:.4f} (more than 10 %)")
+if not 0 <= o["seating"]["coordination_drop"] <= 0.1:
+    fail.append(f"run.json seating {o['seating']}")
 h_seated = ztop[k1] - zbot[k1]
 e0 = (A * h_seated - o["grain_volume"]) / o["grain_volume"]
 if abs(e0 - o["e0"]) > 1e-9 * e0:
@@ -107,9 +117,14 @@ rc=$?
 # the target is the test: --set raises it and the programme gains the load step
 "$granum" check "$case" --set oedometer.target_pressure=40e3 > "$work/check40.out" 2>&1 || { echo "FAIL: check 40 kPa"; status=1; }
 grep -q "load_40kPa \[load\]" "$work/check40.out" || { echo "FAIL: target_pressure=40e3 did not add load_40kPa"; cat "$work/check40.out"; status=1; }
-# a step that cannot settle in time: the run goes on but ends incomplete, exit 5
-"$granum" run "$case" --out "$work/missed" --quiet --set oedometer.max_step_time=3e-3 > "$work/missed.out" 2>&1
+# a step that cannot settle in time: the run goes on but ends incomplete, exit 5; its fill ends
+# while the grains still move (1e-10 J per grain, ~1 cm/s), which the seat warns about
+"$granum" run "$case" --out "$work/missed" --quiet --set oedometer.max_step_time=3e-3 \
+  --set stage.fill.kinetic_energy_per_grain_below=1e-10 --set stage.settle.kinetic_energy_per_grain_below=1e-10 \
+  --set stage.settle.min_time=5e-3 > "$work/missed.out" 2>&1
 rc=$?
 [[ $rc == 5 ]] || { echo "FAIL: a missed target exited $rc, expected 5"; cat "$work/missed.out"; status=1; }
+grep -q "not at rest when the plate is seated" "$work/missed.out" || { echo "FAIL: no warning for a settling sample"; cat "$work/missed.out"; status=1; }
+grep -q "not at rest" "$work/run.out" && { echo "FAIL: the at-rest sample was warned about"; status=1; }
 grep -q '"status": "incomplete"' "$work/missed/run.json" || { echo "FAIL: run.json status is not incomplete"; status=1; }
 exit $status

@@ -56,6 +56,7 @@ struct ServoSpec {
   real_t alpha = 0.5;     // [-], (0, 1)
   real_t max_speed = 0;   // [m/s]
   real_t ramp_time = 0;   // [s]; > 0: the target goes linearly from the stage-start load to pressure
+  real_t accel_time = 0;  // [s]; > 0: the wall's speed grows to max_speed over at least this time
   std::string where;
 };
 

@@ -385,6 +385,7 @@ void Runner::apply_servos() {
     pc.area = s.area;
     pc.alpha = s.alpha;
     pc.v_max = s.max_speed;
+    pc.accel_time = s.accel_time;
     double target = s.pressure;
     if (s.ramp_time > 0) {
       const double f = std::min(1.0, (sim.time() - st_.servo_t0[k]) / s.ramp_time);

@@ -38,6 +38,12 @@ real_t PressureServo::update(sim::Simulation& s, real_t sigma_target) {
   real_t v = c_.v_max;
   if (ks.k > 0) v = c_.alpha * c_.area / (ks.k * s.dt() + ks.c) * (sigma_target - sigma);
   v = std::clamp(v, -c_.v_max, c_.v_max);
+  if (c_.accel_time > 0) {
+    const real_t before = w.motion.kind == walls::MotionKind::controlled ? dot(w.motion.velocity, w.normal) : 0;
+    const real_t grow = c_.v_max * s.dt() / c_.accel_time;
+    const real_t limit = (v > 0) == (before > 0) && before != 0 ? std::fabs(before) + grow : grow;
+    if (std::fabs(v) > limit) v = std::copysign(limit, v);
+  }
   w.motion.kind = walls::MotionKind::controlled;
   w.motion.velocity = w.normal * v;
   return sigma;

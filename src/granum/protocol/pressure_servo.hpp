@@ -9,6 +9,9 @@
 // C_w dv / A at once through the dashpots; with this gain and alpha < 1 neither path overshoots
 // (with K_w dt alone, measured: the dashpot path made the wall chatter between +-v_max).
 // While nothing touches, the wall approaches at v_max.
+// With accel_time > 0 the speed grows by at most v_max dt / accel_time per step (it may fall at
+// once): a new target then does not hit the sample with a velocity jump, whose stress wave makes
+// the plate's and the floor's pressures differ until it has crossed the sample.
 #pragma once
 #include "granum/sim/simulation.hpp"
 
@@ -19,6 +22,7 @@ struct PressureServoConfig {
   real_t area = 0;      // A [m^2]
   real_t alpha = 0.5;   // [-], in (0, 1)
   real_t v_max = 0.01;  // [m/s]
+  real_t accel_time = 0;  // [s]; 0: no limit on the growth of the speed
 };
 
 class PressureServo {

@@ -131,7 +131,9 @@ void OedometerLab::seat_plate(LabContext& x) {
   r_.seating = true;
   r_.seat_moved = 0;
   r_.seat_z0 = sim.coordination_number();
-  r_.seat_zmin = r_.seat_z0;
+  r_.seat_zmin = r_.seat_zmin_sampled = r_.seat_z0;
+  r_.seat_zsum = r_.seat_zn = 0;
+  r_.seat_zt0 = sim.time();
   if (p.n_owned() == 0 || !(gap > want)) return;
   const Vec3 shift = (gap - want) * w.normal;  // the normal points into the sample
   w.point = w.point + shift;
@@ -142,31 +144,54 @@ void OedometerLab::seat_plate(LabContext& x) {
                               gap - want, want, r_.seat_z0));
 }
 
-// The plate's speed limit: the inertial number I = (v / h) d_mean sqrt(rho / p) held at half its
-// limit at the step's lower target pressure (the seating pressure for the seat), unless max_speed
-// is given. (Holding I at the stress carried while the plate finds the sample, a few tens of Pa,
-// makes the plate creep for so long that the loose top of the sample buckles under it again and
-// again; measured on tests/program/cases/oedometer_programme.toml, the coordination then fell by
-// 36-73 % during seating, against 7 % at this speed.)
-void OedometerLab::set_step_servo(LabContext& x, int k) {
+// Grains that move faster than the seating plate are settling, not at rest: the seat then
+// measures their creep as compression, and the coordination it reports falls with it.
+void OedometerLab::warn_if_moving(LabContext& x) {
   const sim::Simulation& sim = x.sim;
-  double speed = e_.max_speed;
-  if (speed <= 0) {
-    const auto o = measure::measure_oedometer(sim, cell_of(e_, top_, bottom_, side_));
-    double mass = 0;
-    for (std::size_t j = 0; j < sim.particles().n_owned(); ++j) mass += sim.particles().mass[j];
-    const double rho = o.grain_volume > 0 ? mass / o.grain_volume : 0;
-    const double d = mean_diameter(sim.particles());
-    const double p = k == 0 ? e_.programme[0].pressure
-                            : std::min(e_.programme[static_cast<std::size_t>(k)].pressure,
-                                       e_.programme[static_cast<std::size_t>(k - 1)].pressure);
-    speed = rho > 0 && d > 0 && p > 0 ? 0.5 * e_.inertial_limit * o.height * std::sqrt(p / rho) / d : 0;
-  }
+  const auto& p = sim.particles();
+  if (p.n_owned() == 0) return;
+  double mass = 0;
+  for (std::size_t j = 0; j < p.n_owned(); ++j) mass += p.mass[j];
+  const double n = static_cast<double>(p.n_owned());
+  const double v = step_speed(x, 0);
+  const double rest = 0.5 * (mass / n) * v * v;
+  const double ke = (sim.kinetic_energy() + sim.rotational_energy()) / n;
+  if (ke > rest)
+    x.warn(fmt::format("oedometer: the sample is not at rest when the plate is seated: kinetic energy per grain "
+                       "{:.3g} J against {:.3g} J for the mean grain at the seating plate's speed {:.3g} m/s; the "
+                       "seat then measures the sample settling. End the stage before the seat at a lower "
+                       "kinetic_energy_per_grain_below (and a min_time of a few grain fall times)",
+                       ke, rest, v));
+}
+
+// The plate's speed limit: the inertial number I = (v / h) d_mean sqrt(rho / p) held at half its
+// limit (GDR MiDi 2004, Eur. Phys. J. E; docs/references.md) at the step's lower target pressure
+// (the seating pressure for the seat), unless max_speed is given. (Holding I at the stress carried
+// while the plate finds the sample, a few tens of pascals, makes the plate creep while the loose
+// top of the sample yields under it again and again. Measured on Sample 1 (examples/oedometer):
+// the seat then took 0.94 s instead of 0.15 s and the coordination's 10 ms mean still fell 16 %,
+// against 19 % at this speed.)
+double OedometerLab::step_speed(LabContext& x, int k) const {
+  if (e_.max_speed > 0) return e_.max_speed;
+  const sim::Simulation& sim = x.sim;
+  const auto o = measure::measure_oedometer(sim, cell_of(e_, top_, bottom_, side_));
+  double mass = 0;
+  for (std::size_t j = 0; j < sim.particles().n_owned(); ++j) mass += sim.particles().mass[j];
+  const double rho = o.grain_volume > 0 ? mass / o.grain_volume : 0;
+  const double d = mean_diameter(sim.particles());
+  const double p = k == 0 ? e_.programme[0].pressure
+                          : std::min(e_.programme[static_cast<std::size_t>(k)].pressure,
+                                     e_.programme[static_cast<std::size_t>(k - 1)].pressure);
+  return rho > 0 && d > 0 && p > 0 ? 0.5 * e_.inertial_limit * o.height * std::sqrt(p / rho) / d : 0;
+}
+
+void OedometerLab::set_step_servo(LabContext& x, int k, double speed) {
   r_.step_speed = speed;
   app::ServoSpec sv;
   sv.pressure = e_.programme[static_cast<std::size_t>(k)].pressure;
   sv.area = e_.area();
   sv.alpha = e_.servo_alpha;
+  sv.accel_time = e_.speed_ramp_time;
   sv.max_speed = speed;
   x.set_servo(top_, sv);
 }
@@ -175,8 +200,11 @@ void OedometerLab::begin_stage(LabContext& x) {
   const int k = programme_step(x);
   if (k >= 0) {
     r_.samples.clear();
-    if (e_.programme[static_cast<std::size_t>(k)].branch == Branch::seat) seat_plate(x);
-    set_step_servo(x, k);
+    if (e_.programme[static_cast<std::size_t>(k)].branch == Branch::seat) {
+      seat_plate(x);
+      warn_if_moving(x);
+    }
+    set_step_servo(x, k, step_speed(x, k));
   }
   if (x.c.stages[x.st.stage].name == e_.start) start_reference(x);
 }
@@ -184,12 +212,7 @@ void OedometerLab::begin_stage(LabContext& x) {
 void OedometerLab::resume(LabContext& x) {
   const int k = programme_step(x);
   if (k < 0 || !x.st.stage_started) return;
-  app::ServoSpec sv;
-  sv.pressure = e_.programme[static_cast<std::size_t>(k)].pressure;
-  sv.area = e_.area();
-  sv.alpha = e_.servo_alpha;
-  sv.max_speed = r_.step_speed;
-  x.set_servo(top_, sv);
+  set_step_servo(x, k, r_.step_speed);
 }
 
 CurveRow OedometerLab::measure_row(LabContext& x, double& inertial, double& balance) const {
@@ -283,6 +306,18 @@ std::string OedometerLab::series_columns(LabContext& x) {
                      sim.particles().n_owned(), g(o.grain_volume));
 }
 
+void OedometerLab::sample_seat_coordination(const sim::Simulation& sim) {
+  const double z = sim.coordination_number();
+  r_.seat_zmin_sampled = std::min(r_.seat_zmin_sampled, z);
+  r_.seat_zsum += z;
+  r_.seat_zn += 1;
+  if (sim.time() - r_.seat_zt0 >= e_.settle_window - 0.5 * sim.dt()) {
+    r_.seat_zmin = std::min(r_.seat_zmin, r_.seat_zsum / r_.seat_zn);
+    r_.seat_zsum = r_.seat_zn = 0;
+    r_.seat_zt0 = sim.time();
+  }
+}
+
 // Settled: over the last settle_window, p_top within pressure_tolerance of the step's pressure
 // at every sample, and the plate's mean strain rate |du/dt| / H below settlement_rate.
 bool OedometerLab::stage_done(LabContext& x, const app::StageSpec&) {
@@ -294,7 +329,7 @@ bool OedometerLab::stage_done(LabContext& x, const app::StageSpec&) {
   const double t = sim.time();
   const double p = measure::wall_load(sim, top_).normal / e_.area();
   r_.samples.insert(r_.samples.end(), {t, top_displacement(sim), p});
-  if (r_.seating) r_.seat_zmin = std::min(r_.seat_zmin, static_cast<double>(sim.coordination_number()));
+  if (r_.seating) sample_seat_coordination(sim);
   const double window = e_.settle_window, half = 0.5 * sim.dt();
   std::size_t first = 0;  // drop the samples before the window, keeping the one at its start
   while (first + 3 < r_.samples.size() && r_.samples[first + 3] <= t - window + half) first += 3;
@@ -336,10 +371,14 @@ void OedometerLab::end_stage(LabContext& x, const std::string& reason) {
     }
     if (s.branch == Branch::seat) {
       r_.seating = false;
+      if (r_.seat_zmin == r_.seat_z0 && r_.seat_zn > 0)  // a seat shorter than one block
+        r_.seat_zmin = std::min(r_.seat_zmin, r_.seat_zsum / r_.seat_zn);
       const double drop = r_.seat_z0 > 0 ? 1 - r_.seat_zmin / r_.seat_z0 : 0;
       x.event("seated",
-              fmt::format("p_top = {:.4g} Pa; coordination {:.4f} at the start, least {:.4f} ({:.3g} % lower)",
-                          end.row.p_top, r_.seat_z0, r_.seat_zmin, 100 * drop));
+              fmt::format("p_top = {:.4g} Pa; coordination {:.4f} at the start, least {:.4f} over {:g} s "
+                          "({:.3g} % lower; least sample {:.4f})",
+                          end.row.p_top, r_.seat_z0, r_.seat_zmin, e_.settle_window, 100 * drop,
+                          r_.seat_zmin_sampled));
     } else if (s.branch == Branch::load && s.pressure == e_.target_pressure && end.settled && !r_.target_reached) {
       r_.target_reached = true;
       r_.target = end.row;

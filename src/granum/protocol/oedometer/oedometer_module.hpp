@@ -61,7 +61,12 @@ struct OedometerRecord {
   std::vector<double> samples;        // (t, u, p_top) of the current step, every check_every steps
   double step_speed = 0;              // the current step's plate speed limit [m/s]
   double seat_moved = 0;              // how far the plate was lowered before seating [m]
-  double seat_z0 = 0, seat_zmin = 0;  // coordination at the seat start and its least value during seating
+  // Coordination at the seat start; its least mean over consecutive settle_window blocks during
+  // seating, and its least sampled value. (At ~10 nm overlaps a slip somewhere sends a pulse
+  // through the stiff packing that opens contacts for ~0.1 ms; the block mean follows the contact
+  // network, the sample its flicker.)
+  double seat_z0 = 0, seat_zmin = 0, seat_zmin_sampled = 0;
+  double seat_zsum = 0, seat_zn = 0, seat_zt0 = 0;  // the current block: sum, samples, start [s]
   bool seating = false;
   std::int64_t unsettled = 0;  // steps that ended by max_step_time
   // names of stages that ran but are no longer in the case (a continued run with a changed
@@ -95,7 +100,10 @@ class OedometerLab final : public LabTest {
   int programme_step(const LabContext& x) const;  // index into e_.programme of the current stage, -1 none
   void start_reference(LabContext& x);
   void seat_plate(LabContext& x);
-  void set_step_servo(LabContext& x, int k);
+  double step_speed(LabContext& x, int k) const;
+  void warn_if_moving(LabContext& x);
+  void sample_seat_coordination(const sim::Simulation& sim);
+  void set_step_servo(LabContext& x, int k, double speed);
   Branch branch_of(const LabContext& x, std::uint32_t stage) const;
   CurveRow measure_row(LabContext& x, double& inertial, double& balance) const;
   double top_displacement(const sim::Simulation& s) const;

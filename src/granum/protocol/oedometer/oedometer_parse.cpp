@@ -124,6 +124,9 @@ const app::KeyTable& oedometer_keys() {
            "programme: the plate's speed limit; by default v = 0.5 I_limit H sqrt(p / rho) / d_mean at the "
            "step's lower pressure"},
           {"servo_alpha", KeyType::number, "-", Range::open(0, 1), 0.5, "", "programme: the servo's gain alpha"},
+          {"speed_ramp_time", KeyType::number, "s", Range::positive(), 1e-4, "",
+           "programme: the plate's speed grows from 0 to its limit over this time at each step, so that a new "
+           "step sends no velocity jump through the sample"},
           {"check_every", KeyType::integer, "steps", Range::closed(1, 1e6), 50, "",
            "programme: steps between the samples of the settlement criterion"},
           {"drop_threshold", KeyType::number, "-", Range::open(0, 1), 0.02, "",
@@ -196,7 +199,7 @@ std::shared_ptr<LabTestSpec> parse_oedometer(const app::TableReader& o, const ap
 
   static const char* programme_keys[] = {
       "first_load",         "unload_steps",  "reload",    "seat_gap",    "settlement_rate", "settle_window",
-      "pressure_tolerance", "max_step_time", "max_speed", "servo_alpha", "check_every"};
+      "pressure_tolerance", "max_step_time", "max_speed", "servo_alpha", "speed_ramp_time", "check_every"};
   if (!e.is_programme()) {
     for (const char* k : programme_keys)
       if (o.has(k))
@@ -219,6 +222,7 @@ std::shared_ptr<LabTestSpec> parse_oedometer(const app::TableReader& o, const ap
     e.max_step_time = o.number_or_default("max_step_time");
     e.max_speed = o.opt_number("max_speed").value_or(0);
     e.servo_alpha = o.number_or_default("servo_alpha");
+    e.speed_ramp_time = o.number_or_default("speed_ramp_time");
     e.check_every = o.integer_or_default("check_every");
     if (e.max_step_time <= e.settle_window)
       o.fail("max_step_time",
@@ -311,7 +315,8 @@ void OedometerModule::config_json(app::JsonWriter& j) const {
         .value("settlement_rate", e_.settlement_rate)
         .value("settle_window", e_.settle_window);
     j.value("pressure_tolerance", e_.pressure_tolerance).value("max_step_time", e_.max_step_time);
-    j.value("max_speed", e_.max_speed).value("servo_alpha", e_.servo_alpha).value("check_every", e_.check_every);
+    j.value("max_speed", e_.max_speed).value("servo_alpha", e_.servo_alpha).value("speed_ramp_time", e_.speed_ramp_time);
+    j.value("check_every", e_.check_every);
     j.begin_array("programme");
     for (const auto& p : e_.programme)
       j.begin_object()

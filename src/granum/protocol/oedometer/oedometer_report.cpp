@@ -213,6 +213,8 @@ void OedometerLab::summary_json(app::JsonWriter& j, LabContext& x) const {
         .value("plate_lowered", r_.seat_moved)
         .value("coordination_start", r_.seat_z0)
         .value("coordination_min", r_.seat_zmin)
+        .value("coordination_min_sampled", r_.seat_zmin_sampled)
+        .value("coordination_window", e_.settle_window)
         .value("coordination_drop", r_.seat_z0 > 0 ? 1 - r_.seat_zmin / r_.seat_z0 : 0.0)
         .end_object();
     j.begin_array("steps");
@@ -292,9 +294,10 @@ std::string OedometerLab::summary_text(LabContext&) const {
   s += fmt::format("  C_c = {}, C_s = {}, E_ur = {} MPa, K0 at the target = {}\n", num(res.c_c, "{:.4f}"),
                    num(res.c_s, "{:.4f}"), num(res.e_ur / 1e6, "{:.4g}"), num(res.k0_target, "{:.3f}"));
   if (e_.is_programme())
-    s += fmt::format("  seating at {:g} kPa: coordination {:.3f}, least {:.3f} ({:.2g} % lower)\n",
-                     e_.seating_pressure / 1e3, r_.seat_z0, r_.seat_zmin,
-                     r_.seat_z0 > 0 ? 100 * (1 - r_.seat_zmin / r_.seat_z0) : 0.0);
+    s += fmt::format("  seating at {:g} kPa: coordination {:.3f}, least {:.3f} over {:g} ms ({:.2g} % lower; "
+                     "least sample {:.3f})\n",
+                     e_.seating_pressure / 1e3, r_.seat_z0, r_.seat_zmin, 1e3 * e_.settle_window,
+                     r_.seat_z0 > 0 ? 100 * (1 - r_.seat_zmin / r_.seat_z0) : 0.0, r_.seat_zmin_sampled);
   if (r_.rows_inertial || r_.rows_balance)
     s += fmt::format("  NOT quasi-static: max inertial number {:.3g}, max imbalance {:.3g}\n", r_.max_inertial,
                      r_.max_balance);
@@ -345,6 +348,7 @@ std::vector<std::uint8_t> OedometerLab::encode() const {
   for (double v : r_.samples) o.f64(v);
   o.u64(r_.gone.size());
   for (const auto& g : r_.gone) o.str(g);
+  for (double v : {r_.seat_zmin_sampled, r_.seat_zsum, r_.seat_zn, r_.seat_zt0}) o.f64(v);
   return o.b;
 }
 
@@ -377,6 +381,11 @@ void OedometerLab::decode(const std::vector<std::uint8_t>& b) {
   for (auto& v : r.samples) v = in.f64();
   r.gone.resize(in.count(8));
   for (auto& g : r.gone) g = in.str();
+  if (in.p < b.size()) {  // written since the seat's block means
+    for (double* v : {&r.seat_zmin_sampled, &r.seat_zsum, &r.seat_zn, &r.seat_zt0}) *v = in.f64();
+  } else {
+    r.seat_zmin_sampled = r.seat_zmin;
+  }
   in.done();
   r_ = std::move(r);
 }
