@@ -3,6 +3,8 @@
 // identical files whatever the store order.
 #include "granum/io/vtk_writer.hpp"
 
+#include "granum/contact/bond/parallel_bond.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -12,6 +14,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "granum/contact/bond/parallel_bond.hpp"
 #include "granum/io/atomic_file.hpp"
 
 namespace granum::io {
@@ -378,12 +381,82 @@ std::string contacts_vtp(const sim::Simulation& sim, bool binary) {
   return d.finish();
 }
 
+// Parallel bonds: the intact ones as lines between the grain centres, with their peak stresses
+// (contact/bond/parallel_bond.hpp, P&C Eq. 11) and the fraction of strength used; the broken
+// ones as points midway between their grains, with the mode and step of their breakage. Rows in
+// table (id) order.
+std::string bonds_vtp(const sim::Simulation& sim, bool binary, bool intact) {
+  namespace cb = contact::bond;
+  const auto& b = sim.bonds();
+  const auto& p = sim.particles();
+  const Domain& dom = sim.config().domain;
+  std::vector<Vec3> pts;
+  std::vector<std::int64_t> conn, offs, ida, idb, step, mode;
+  std::vector<double> sigma, tau, used, fn;
+  for (std::size_t r = 0; r < b.size(); ++r) {
+    if ((b.intact[r] != 0) != intact || b.i[r] < 0 || b.j[r] < 0) continue;
+    const auto i = static_cast<std::size_t>(b.i[r]), j = static_cast<std::size_t>(b.j[r]);
+    const Vec3 d = dom.separation(p.x[j], p.x[i]);  // x_i - x_j, minimum image
+    if (intact) {
+      conn.push_back(static_cast<std::int64_t>(pts.size()));
+      pts.push_back(p.x[i]);
+      conn.push_back(static_cast<std::int64_t>(pts.size()));
+      pts.push_back(p.x[i] - d);
+      const cb::BondStress st = cb::stress(b.load[r], cb::section_of(b.rb[r]));
+      sigma.push_back(st.sigma);
+      tau.push_back(st.tau);
+      used.push_back(std::max(std::max(st.sigma, real_t{0}) / b.sigma_c[r], st.tau / b.tau_c[r]));
+      fn.push_back(b.load[r].fn);
+    } else {
+      conn.push_back(static_cast<std::int64_t>(pts.size()));
+      pts.push_back(p.x[i] - 0.5 * d);
+      step.push_back(b.break_step[r]);
+      mode.push_back(b.mode[r]);
+    }
+    offs.push_back(static_cast<std::int64_t>(conn.size()));
+    ida.push_back(b.id_i[r]);
+    idb.push_back(b.id_j[r]);
+  }
+  Doc doc(binary);
+  header(doc, "PolyData");
+  doc.line(1, "<PolyData>");
+  field_data(doc, sim);
+  doc.line(2, fmt::format("<Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\" NumberOfLines=\"{}\" "
+                          "NumberOfStrips=\"0\" NumberOfPolys=\"0\">",
+                          pts.size(), intact ? 0 : offs.size(), intact ? offs.size() : 0));
+  if (intact) {
+    doc.line(3, "<CellData Scalars=\"sigma\">");
+    doc.array(4, "sigma", 1, sigma);
+    doc.array(4, "tau", 1, tau);
+    doc.array(4, "strength_used", 1, used);
+    doc.array(4, "normal_force", 1, fn);
+  } else {
+    doc.line(3, "<CellData Scalars=\"mode\">");
+    doc.array(4, "mode", 1, mode);
+    doc.array(4, "break_step", 1, step);
+  }
+  doc.array(4, "id_i", 1, ida);
+  doc.array(4, "id_j", 1, idb);
+  doc.line(3, "</CellData>");
+  doc.line(3, "<Points>");
+  doc.array(4, "position", 3, flat(pts));
+  doc.line(3, "</Points>");
+  const char* cells = intact ? "Lines" : "Verts";
+  doc.line(3, fmt::format("<{}>", cells));
+  doc.array(4, "connectivity", 1, conn);
+  doc.array(4, "offsets", 1, offs);
+  doc.line(3, fmt::format("</{}>", cells));
+  doc.line(2, "</Piece>");
+  doc.line(1, "</PolyData>");
+  return doc.finish();
+}
+
 std::string frame_name(const char* stem, int k, const char* ext) { return fmt::format("{}_{:06d}.{}", stem, k, ext); }
 
-std::string pvd(const std::vector<double>& times, const char* stem, const char* ext) {
+std::string pvd(const std::vector<double>& times, const char* stem, const char* ext, std::size_t first = 0) {
   std::string s = "<?xml version=\"1.0\"?>\n";
   s += fmt::format("<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"{}\">\n  <Collection>\n", byte_order());
-  for (std::size_t k = 0; k < times.size(); ++k)
+  for (std::size_t k = first; k < times.size(); ++k)
     s += fmt::format("    <DataSet timestep=\"{}\" group=\"\" part=\"0\" file=\"{}\"/>\n", times[k],
                      frame_name(stem, static_cast<int>(k), ext));
   s += "  </Collection>\n</VTKFile>\n";
@@ -403,10 +476,29 @@ void VtkSeries::write_frame(const sim::Simulation& sim) {
   write_atomically(dir_ / frame_name("particles", k, "vtu"), particles_vtu(sim, opt_.binary));
   write_atomically(dir_ / frame_name("walls", k, "vtp"), walls_vtp(sim, opt_.binary));
   if (opt_.contacts) write_atomically(dir_ / frame_name("contacts", k, "vtp"), contacts_vtp(sim, opt_.binary));
+  // bond frames from the first frame with bonds on (after a restart: the first such file there is)
+  const bool bonds = sim.bonds().size() > 0;
+  if (bonds && bond_first_ < 0) {
+    bond_first_ = k;
+    for (int j = 0; j < k; ++j)
+      if (std::filesystem::exists(dir_ / frame_name("bonds", j, "vtp"))) {
+        bond_first_ = j;
+        break;
+      }
+  }
+  if (bonds) {
+    write_atomically(dir_ / frame_name("bonds", k, "vtp"), bonds_vtp(sim, opt_.binary, true));
+    write_atomically(dir_ / frame_name("broken_bonds", k, "vtp"), bonds_vtp(sim, opt_.binary, false));
+  }
   times_.push_back(sim.time());
   write_atomically(dir_ / "particles.pvd", pvd(times_, "particles", "vtu"));
   write_atomically(dir_ / "walls.pvd", pvd(times_, "walls", "vtp"));
   if (opt_.contacts) write_atomically(dir_ / "contacts.pvd", pvd(times_, "contacts", "vtp"));
+  if (bonds) {
+    const auto first = static_cast<std::size_t>(bond_first_);
+    write_atomically(dir_ / "bonds.pvd", pvd(times_, "bonds", "vtp", first));
+    write_atomically(dir_ / "broken_bonds.pvd", pvd(times_, "broken_bonds", "vtp", first));
+  }
 }
 
 }  // namespace granum::io

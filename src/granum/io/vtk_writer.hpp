@@ -34,6 +34,7 @@ class VtkSeries {
   std::filesystem::path dir_;
   VtkOptions opt_;
   std::vector<double> times_;
+  int bond_first_ = -1;  // the first frame with bond files; -1: none yet
 };
 
 }  // namespace granum::io
