@@ -37,6 +37,8 @@ add_library(granum_core
   src/granum/measure/oedometer.cpp
   src/granum/measure/oedometer_analysis.cpp
   src/granum/measure/tracking.cpp
+  src/granum/measure/crush_analysis.cpp
+  src/granum/measure/contact_energy.cpp
   src/granum/protocol/pressure_servo.cpp
 )
 add_library(granum::core ALIAS granum_core)

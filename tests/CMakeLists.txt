@@ -16,6 +16,7 @@ granum_test(unit_core unit unit/core_test.cpp)
 granum_test(unit_neighbor unit unit/neighbor_test.cpp)
 granum_test(unit_generate unit unit/generate_test.cpp)
 granum_test(unit_blowup unit unit/blowup_test.cpp)
+granum_test(unit_crush_analysis unit unit/crush_analysis_test.cpp)
 
 
 add_subdirectory(verify)

@@ -28,6 +28,10 @@ add_library(granum_app
   ../protocol/oedometer/oedometer_parse.cpp
   ../protocol/oedometer/oedometer_lab.cpp
   ../protocol/oedometer/oedometer_report.cpp
+  ../protocol/crush/crush_parse.cpp
+  ../protocol/crush/crush_lab.cpp
+  ../protocol/crush/crush_report.cpp
+  ../protocol/crush/bond_view.cpp
 )
 add_library(granum::app ALIAS granum_app)
 target_link_libraries(granum_app PUBLIC granum::io tomlplusplus::tomlplusplus fmt::fmt)

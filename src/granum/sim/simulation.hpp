@@ -74,6 +74,9 @@ class Simulation {
   const state::PairParams& pair(int ma, int mb) const {
     return pairs_[static_cast<std::size_t>(ma * materials_.size() + mb)];
   }
+  const state::PairParams& wall_pair(int wall, int m) const {
+    return wall_pairs_[static_cast<std::size_t>(wall * materials_.size() + m)];
+  }
 
   // Reductions in id order, so that they are bitwise reproducible.
   real_t kinetic_energy() const;       // translational [J]
