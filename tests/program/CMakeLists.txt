@@ -73,3 +73,10 @@ add_test(NAME program_blowup
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blowup_test.sh $<TARGET_FILE:granum> ${CMAKE_CURRENT_SOURCE_DIR}/cases
                  ${CMAKE_CURRENT_BINARY_DIR}/blowup_work)
 set_tests_properties(program_blowup PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
+
+# [crush]: one elastic sphere (Hertz fit, energy balance, exit 5 without breakage), a block of
+# spheres (series Hertz, energy balance, SIGKILL + restart bitwise), a plate inside the granule
+add_test(NAME program_crush
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/crush_test.sh $<TARGET_FILE:granum> ${CMAKE_CURRENT_SOURCE_DIR}/cases
+                 ${CMAKE_CURRENT_BINARY_DIR}/crush_work)
+set_tests_properties(program_crush PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 120)

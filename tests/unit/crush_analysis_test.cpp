@@ -59,6 +59,18 @@ TEST(CrushAnalysis, SmallDropsBeforeTheBreakageAreNotIt) {
   EXPECT_DOUBLE_EQ(early.f_b, 10);
 }
 
+TEST(CrushAnalysis, SeatingDipsBelowTheMinimumForceAreIgnored) {
+  // the first contacts seat: 1 N, down to 0.4 N, then the real curve up to 50 N and a fall
+  const std::vector<double> s{0, 1, 2, 3, 4, 5, 6};
+  const std::vector<double> f{0, 1, 0.4, 20, 50, 30, 10};
+  EXPECT_EQ(find_breakage(s, f, 0.2).peak, 1u);  // without a minimum the dip is the breakage
+  const Breakage b = find_breakage(s, f, 0.2, 0.1 * 50);
+  ASSERT_TRUE(b.found);
+  EXPECT_EQ(b.peak, 4u);
+  EXPECT_DOUBLE_EQ(b.f_b, 50);
+  EXPECT_EQ(b.drop, 5u);
+}
+
 TEST(CrushAnalysis, NoDropNoBreakage) {
   std::vector<double> s, f;
   hertz_then_drop(1e6, 1e-3, 50, 1.0, 0, s, f);

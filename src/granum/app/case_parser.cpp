@@ -273,7 +273,7 @@ CaseConfig parse_tree(toml::table& root, const std::string& text, const std::str
   };
 
   const auto stages = table_array(root, "stage");
-  if (stages.empty())
+  if (stages.empty() && c.lab_tests.empty())  // a lab test may generate all the stages ([crush])
     throw InputError(fmt::format(
         "{}: no [[stage]]; a case needs at least one stage, e.g.\n  [[stage]]\n  name = \"settle\"\n  time = 0.5",
         path));

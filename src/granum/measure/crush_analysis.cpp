@@ -7,7 +7,7 @@
 
 namespace granum::measure {
 
-Breakage find_breakage(const std::vector<double>& s, const std::vector<double>& f, double breakage_drop) {
+Breakage find_breakage(const std::vector<double>& s, const std::vector<double>& f, double breakage_drop, double f_min) {
   Breakage b;
   const std::size_t n = std::min(s.size(), f.size());
   double m = 0;
@@ -16,7 +16,7 @@ Breakage find_breakage(const std::vector<double>& s, const std::vector<double>& 
     if (f[j] > m) {
       m = f[j];
       p = j;
-    } else if (m > 0 && f[j] <= (1 - breakage_drop) * m) {
+    } else if (m > 0 && m >= f_min && f[j] <= (1 - breakage_drop) * m) {
       b.found = true;
       b.peak = p;
       b.drop = j;

@@ -4,9 +4,11 @@
 // tested on constructed input with a known answer (tests/unit/crush_analysis_test.cpp).
 //
 // Breakage (F_B, s_B): walk the curve in order keeping the running maximum M of F and its row p;
-// the first row j with F_j <= (1 - breakage_drop) M is the breakage drop, and F_B = M = F_p,
-// s_B = s_p (the first peak that is followed by a relative drop of breakage_drop before any higher
-// force). No such row: no breakage.
+// once M >= f_min, the first row j with F_j <= (1 - breakage_drop) M is the breakage drop, and
+// F_B = M = F_p, s_B = s_p (the first peak of at least f_min that is followed by a relative drop of
+// breakage_drop before any higher force). f_min (a fraction of the largest force of the test)
+// keeps the seating of the first contacts, whose small forces rise and fall, from counting as a
+// breakage. No such row: no breakage.
 //
 // Hertz fit: a sphere of diameter d between two rigid plates has two Hertz contacts with
 // R* = d/2 and overlap s/2 each, so F = (4/3) E* sqrt(d/2) (s/2)^(3/2) = (1/3) E* sqrt(d) s^(3/2)
@@ -38,7 +40,8 @@ struct Breakage {
   double f_b = 0;        // [N]
   double s_b = 0;        // [m]
 };
-Breakage find_breakage(const std::vector<double>& s, const std::vector<double>& f, double breakage_drop);
+Breakage find_breakage(const std::vector<double>& s, const std::vector<double>& f, double breakage_drop,
+                       double f_min = 0);
 
 struct HertzFit {
   bool ok = false;

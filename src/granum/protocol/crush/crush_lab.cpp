@@ -132,6 +132,7 @@ void CrushLab::start_approach(LabContext& x) {
   r_.h_ref = hi - lo;
   r_.d = e_.diameter > 0 ? e_.diameter : r_.h_ref;
   r_.max_s = e_.max_displacement > 0 ? e_.max_displacement : 0.5 * r_.d;
+  r_.margin = e_.stop_margin >= 0 ? e_.stop_margin : 0.02 * r_.d;
   r_.mass = mass;
   r_.volume = vol;
   r_.grains = static_cast<std::int64_t>(p.n_owned());
@@ -168,8 +169,8 @@ CrushRow CrushLab::measure_row(LabContext& x) {
   row.time = sim.time();
   row.s = r_.started ? r_.h_ref - gap_of_plates(sim) : nan;
   // compressive forces on the plates, along their inward normals
-  row.f_top = -dot(t.force, t.normal);
-  row.f_bottom = -dot(b.force, b.normal);
+  row.f_top = 0.0 - dot(t.force, t.normal);  // 0.0 - x: no "-0" in the files
+  row.f_bottom = 0.0 - dot(b.force, b.normal);
   row.f = 0.5 * (row.f_top + row.f_bottom);
   const crush::BondCounts bc = crush::bond_counts(sim);
   row.broken_tension = bc.broken_tension;
@@ -213,7 +214,7 @@ bool CrushLab::stage_done(LabContext& x, const app::StageSpec& s) {
     r_.peak_f = f;
     r_.peak_s = sv;
   }
-  if (r_.peak_f > 0 && f <= (1 - e_.stop_drop) * r_.peak_f && sv - r_.peak_s >= e_.stop_margin) {
+  if (r_.peak_f > 0 && f <= (1 - e_.stop_drop) * r_.peak_f && sv - r_.peak_s >= r_.margin) {
     r_.stopped_by_drop = true;
     x.event("crush_stop",
             fmt::format("F = {:.6g} N is {:.3g} % below the peak {:.6g} N (at s = {:.6g} m); s = {:.6g} m", f,

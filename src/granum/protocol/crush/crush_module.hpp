@@ -20,18 +20,18 @@
 namespace granum::protocol {
 
 struct CrushSpec {
-  std::string top, bottom;                         // wall names
-  int top_wall = -1, bottom_wall = -1;             // indices into CaseConfig::walls
-  std::string top_where, bottom_where;             // FILE:LINE:COLUMN of the two keys' values
-  Vec3 axis{0, 0, 1};                              // the bottom plate's unit normal: the loading axis, up
-  real_t speed = 0.01;                             // relative plate speed [m/s]
-  bool symmetric = false;                          // mode: false = top only
-  real_t stop_drop = 0.5, stop_margin = 0;         // [-], [m]
-  real_t max_displacement = 0;                     // [m]; 0: 0.5 x the diameter
-  real_t diameter = 0;                             // [m]; 0: the grains' extent along the axis at the start
-  real_t breakage_drop = 0.2, hertz_fit_to = 0.3;  // [-]
-  real_t approach_gap = 0;                         // [m]; 0: 0.05 x the mean grain diameter
-  real_t start_tolerance = 0;                      // [m]; 0: 0.01 x the mean grain diameter
+  std::string top, bottom;                   // wall names
+  int top_wall = -1, bottom_wall = -1;       // indices into CaseConfig::walls
+  std::string top_where, bottom_where;       // FILE:LINE:COLUMN of the two keys' values
+  Vec3 axis{0, 0, 1};                        // the bottom plate's unit normal: the loading axis, up
+  real_t speed = 0.01;                       // relative plate speed [m/s]
+  bool symmetric = false;                    // mode: false = top only
+  real_t stop_drop = 0.5, stop_margin = -1;  // [-], [m]; -1: 0.02 x the diameter
+  real_t max_displacement = 0;               // [m]; 0: 0.5 x the diameter
+  real_t diameter = 0;                       // [m]; 0: the grains' extent along the axis at the start
+  real_t breakage_drop = 0.2, breakage_min = 0.1, hertz_fit_to = 0.3;    // [-]
+  real_t approach_gap = 0;                                               // [m]; 0: 0.05 x the mean grain diameter
+  real_t start_tolerance = 0;                                            // [m]; 0: 0.01 x the mean grain diameter
   real_t inertial_limit = 1e-3, balance_limit = 0.05, check_from = 0.1;  // [-]
   std::string where;
 };
@@ -70,6 +70,7 @@ struct CrushRecord {
   double h_ref = 0;             // plate gap at s = 0: the granule's extent along the axis [m]
   double d = 0, d_mean = 0;     // granule diameter, mean grain diameter [m]
   double max_s = 0;             // max_displacement in use [m]
+  double margin = 0;            // stop_margin in use [m]
   double mass = 0, volume = 0;  // grains [kg], [m^3]
   std::int64_t grains = 0, bonds0 = 0;
   double e_ref = 0;  // E_contact + E_bond + E_kin at the start [J]

@@ -46,8 +46,14 @@ const app::KeyTable& crush_keys() {
            "top: the top plate moves at speed, the bottom one is fixed; symmetric: each moves at speed / 2"},
           {"stop_drop", KeyType::number, "-", Range::open(0, 1), 0.5, "",
            "stop once F has fallen by this fraction below its peak (and stop_margin past it)"},
-          {"stop_margin", KeyType::number, "m", Range::non_negative(), 0, "",
-           "and the plates have moved at least this far past the peak"},
+          {"stop_margin",
+           KeyType::number,
+           "m",
+           Range::non_negative(),
+           {},
+           "0.02 x the diameter",
+           "and the plates have moved at least this far past the peak (so that a first contact that slips "
+           "does not end the test)"},
           {"max_displacement",
            KeyType::number,
            "m",
@@ -64,6 +70,9 @@ const app::KeyTable& crush_keys() {
            "granule diameter d for sigma_B, sigma_t and the Hertz fit"},
           {"breakage_drop", KeyType::number, "-", Range::open(0, 1), 0.2, "",
            "F_B is the first peak after which F falls to (1 - breakage_drop) F_B before rising above it"},
+          {"breakage_min", KeyType::number, "-", Range::closed_open(0, 1), 0.1, "",
+           "peaks below this fraction of the test's largest force are not a breakage (the seating of the first "
+           "contacts)"},
           {"hertz_fit_to", KeyType::number, "-", Range::open_closed(0, 1), 0.3, "",
            "the Hertz fit uses the rows before the peak with F up to this fraction of F_B"},
           {"approach_gap",
@@ -136,10 +145,11 @@ std::shared_ptr<LabTestSpec> parse_crush(const app::TableReader& o, const app::C
   const std::string mode = o.opt_choice("mode", {"top", "symmetric"}).value_or("top");
   e.symmetric = mode == "symmetric";
   e.stop_drop = o.number_or_default("stop_drop");
-  e.stop_margin = o.number_or_default("stop_margin");
+  e.stop_margin = o.opt_number("stop_margin").value_or(-1);  // -1: 0.02 d, set at the start
   e.max_displacement = o.opt_number("max_displacement").value_or(0);
   e.diameter = o.opt_number("diameter").value_or(0);
   e.breakage_drop = o.number_or_default("breakage_drop");
+  e.breakage_min = o.number_or_default("breakage_min");
   e.hertz_fit_to = o.number_or_default("hertz_fit_to");
   e.approach_gap = o.opt_number("approach_gap").value_or(0);
   e.start_tolerance = o.opt_number("start_tolerance").value_or(0);
@@ -193,7 +203,10 @@ void CrushModule::config_json(app::JsonWriter& j) const {
   j.value("stop_drop", e_.stop_drop)
       .value("stop_margin", e_.stop_margin)
       .value("max_displacement", e_.max_displacement);
-  j.value("diameter", e_.diameter).value("breakage_drop", e_.breakage_drop).value("hertz_fit_to", e_.hertz_fit_to);
+  j.value("diameter", e_.diameter)
+      .value("breakage_drop", e_.breakage_drop)
+      .value("breakage_min", e_.breakage_min)
+      .value("hertz_fit_to", e_.hertz_fit_to);
   j.value("approach_gap", e_.approach_gap).value("start_tolerance", e_.start_tolerance);
   j.value("inertial_limit", e_.inertial_limit).value("balance_limit", e_.balance_limit);
   j.value("check_from", e_.check_from).end_object();

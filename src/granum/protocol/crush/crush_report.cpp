@@ -45,7 +45,7 @@ Results analyse(const CrushSpec& e, const CrushRecord& r) {
       out.s_at_f_max = row.s;
     }
   }
-  out.breakage = measure::find_breakage(s, f, e.breakage_drop);
+  out.breakage = measure::find_breakage(s, f, e.breakage_drop, e.breakage_min * out.f_max);
   if (out.breakage.found) {
     out.w_b = r.curve[out.breakage.peak].work;
     out.sigma_b = measure::nominal_strength(out.breakage.f_b, r.d);
@@ -115,7 +115,10 @@ void CrushLab::summary_json(app::JsonWriter& j, LabContext& x) const {
   }
   const Results res = analyse(e_, r_);
   j.value("grains", r_.grains).value("grain_mass", r_.mass).value("diameter", r_.d).value("extent", r_.h_ref);
-  j.value("mean_grain_diameter", r_.d_mean).value("max_displacement", r_.max_s).value("speed", e_.speed);
+  j.value("mean_grain_diameter", r_.d_mean)
+      .value("max_displacement", r_.max_s)
+      .value("stop_margin", r_.margin)
+      .value("speed", e_.speed);
   j.value("mode", e_.symmetric ? "symmetric" : "top").value("bonds_start", r_.bonds0);
   j.value("broken", res.breakage.found).value("breakage_drop", e_.breakage_drop);
   j.value("f_b", res.breakage.found ? res.breakage.f_b : nan).value("s_b", res.breakage.found ? res.breakage.s_b : nan);
@@ -213,8 +216,8 @@ void get(app::ByteReader& in, CrushRow& c) {
 std::vector<std::uint8_t> CrushLab::encode() const {
   app::ByteWriter o;
   for (bool b : {r_.started, r_.compressing, r_.stopped_by_drop, r_.reached_max}) o.u64(b);
-  for (double v :
-       {r_.t0, r_.h_ref, r_.d, r_.d_mean, r_.max_s, r_.mass, r_.volume, r_.e_ref, r_.work, r_.peak_f, r_.peak_s})
+  for (double v : {r_.t0, r_.h_ref, r_.d, r_.d_mean, r_.max_s, r_.margin, r_.mass, r_.volume, r_.e_ref, r_.work,
+                   r_.peak_f, r_.peak_s})
     o.f64(v);
   o.i64(r_.grains);
   o.i64(r_.bonds0);
@@ -230,8 +233,8 @@ void CrushLab::decode(const std::vector<std::uint8_t>& b) {
   in.what = "the checkpoint's crush state";
   CrushRecord r;
   for (bool* f : {&r.started, &r.compressing, &r.stopped_by_drop, &r.reached_max}) *f = in.u64() != 0;
-  for (double* v :
-       {&r.t0, &r.h_ref, &r.d, &r.d_mean, &r.max_s, &r.mass, &r.volume, &r.e_ref, &r.work, &r.peak_f, &r.peak_s})
+  for (double* v : {&r.t0, &r.h_ref, &r.d, &r.d_mean, &r.max_s, &r.margin, &r.mass, &r.volume, &r.e_ref, &r.work,
+                    &r.peak_f, &r.peak_s})
     *v = in.f64();
   r.grains = in.i64();
   r.bonds0 = in.i64();
