@@ -25,3 +25,7 @@ set_tests_properties(io_plot PROPERTIES LABELS unit)
 add_test(NAME io_plot_oedometer COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/oedometer_plot_test.py
          ${PROJECT_SOURCE_DIR}/scripts/granum_plot.py)
 set_tests_properties(io_plot_oedometer PROPERTIES LABELS unit)
+# `granum plot`'s crushing-test figures (scripts/plots/crush.py) on a constructed F(s) curve.
+add_test(NAME io_plot_crush COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/crush_plot_test.py
+         ${PROJECT_SOURCE_DIR}/scripts/granum_plot.py)
+set_tests_properties(io_plot_crush PROPERTIES LABELS unit)
