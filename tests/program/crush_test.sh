@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The [crush] lab test end to end through `granum run` (docs/crush.md):
 #  - one elastic sphere between the plates: the Hertz fit returns E* = E / (1 - nu^2) within 2 %
-#    (physics.md section 6), the plate work equals the stored plus kinetic energy within 2 %, no
+#    (docs/crush.md), the plate work equals the stored plus kinetic energy within 2 %, no
 #    breakage -> status incomplete, exit 5;
 #  - a 3 x 3 x 3 block of spheres, both plates moving: the force follows the series-Hertz law of
 #    its 9 columns within 2 % and the energy balance holds within 2 %; SIGKILL between two

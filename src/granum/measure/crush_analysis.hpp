@@ -1,4 +1,4 @@
-// What a plate compression of a granule gives (docs/crush.md; physics.md section 6): the
+// What a plate compression of a granule gives (docs/crush.md): the
 // breakage point, the Hertz fit of the elastic start, the strengths, and the fragments left by
 // the intact bonds. Pure functions of the recorded curve and of a bond list, so that each is
 // tested on constructed input with a known answer (tests/unit/crush_analysis_test.cpp).
@@ -12,7 +12,7 @@
 //
 // Hertz fit: a sphere of diameter d between two rigid plates has two Hertz contacts with
 // R* = d/2 and overlap s/2 each, so F = (4/3) E* sqrt(d/2) (s/2)^(3/2) = (1/3) E* sqrt(d) s^(3/2)
-// (physics.md section 6; Johnson 1985, Contact Mechanics, ch. 4). Least squares on c in
+// (Johnson 1985, Contact Mechanics, ch. 4). Least squares on c in
 // F = c s^(3/2) over the rows before the peak with 0 < F <= f_limit and s > 0:
 //   c = sum F_i s_i^(3/2) / sum s_i^3,   E* = 3 c / sqrt(d)
 // and, independently, the log-log slope: the least-squares line of ln F against ln s over the

@@ -180,6 +180,10 @@ void CrushModule::complete(app::CaseConfig& c, const app::TableReader& o) {
     s.kind = n;
     s.end = app::EndKind::lab_test;
     s.where = e_.where;
+    // compress with a given max_displacement lasts at most max_displacement / speed (s = 0 at its
+    // start): a max_time a little above lets `granum check` estimate the steps; the stop criterion
+    // ends the stage first
+    if (std::string(n) == "compress" && e_.max_displacement > 0) s.max_time = 1.02 * e_.max_displacement / e_.speed;
     app::StageWallMotion mt;
     mt.wall = e_.top;
     mt.motion.motion.kind = walls::MotionKind::constant;
