@@ -282,11 +282,11 @@ with tempfile.TemporaryDirectory() as tmp:
     other = os.path.join(tmp, "other")
     variant(full, other)
     j = json.load(open(os.path.join(other, "run.json")))
-    j["lab_tests"] = ["crush", "../evil", "oedometer"]
+    j["lab_tests"] = ["triaxial", "../evil", "oedometer"]
     json.dump(j, open(os.path.join(other, "run.json"), "w"))
     rc, out, err = run(other)
     check_clean("other", rc, out, err)
-    if "lab test 'crush'" not in err or "'../evil'" not in err or "e_log_sigma.png" not in pngs(other):
+    if "lab test 'triaxial'" not in err or "'../evil'" not in err or "e_log_sigma.png" not in pngs(other):
         fail.append(f"other: {pngs(other)} {err!r}")
 
     # 5. an older run: series.csv oedo.* columns, an oedometer.csv without branch, no lab_tests

@@ -49,7 +49,7 @@ std::string describe_end(const StageSpec& s) {
     case EndKind::poured:
       return "when all grains are poured";
     case EndKind::lab_test:
-      return fmt::format("when the lab test judges the {} step settled (at most max_time)", s.kind);
+      return fmt::format("at the lab test's end condition for its {} stage (at most max_time)", s.kind);
   }
   return {};
 }

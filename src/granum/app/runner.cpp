@@ -261,7 +261,7 @@ void Runner::begin_stage() {
       end = "all grains poured";
       break;
     case EndKind::lab_test:
-      end = fmt::format("the {} judging its {} step settled",
+      end = fmt::format("the end condition of [{}] for its {} stage",
                         c_.lab_tests[static_cast<std::size_t>(s.owner)]->section(), s.kind);
       break;
   }
