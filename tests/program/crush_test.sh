@@ -2,7 +2,8 @@
 # The [crush] lab test end to end through `granum run` (docs/crush.md):
 #  - one elastic sphere between the plates: the Hertz fit returns E* = E / (1 - nu^2) within 2 %
 #    (docs/crush.md), the plate work equals the stored plus kinetic energy within 2 %, no
-#    breakage -> status incomplete, exit 5;
+#    breakage -> status incomplete, exit 5; the inertial number against its definition and the
+#    warning above inertial_limit (none with a looser limit);
 #  - a 3 x 3 x 3 block of spheres, both plates moving: the force follows the series-Hertz law of
 #    its 9 columns within 2 % and the energy balance holds within 2 %; SIGKILL between two
 #    checkpoints and `granum restart` give crush.csv and series.csv byte for byte;
@@ -48,9 +49,27 @@ for r in rows:
 # s = 0 is the geometric touch: the first row with a force has s >= 0 (within one step of travel)
 first = next(r for r in rows if float(r["F [N]"]) > 0)
 assert float(first["s [m]"]) > -1e-8, first
+# the quasi-static check: I = (v / d) d_mean sqrt(rho / p), p = F / (pi d^2 / 4), on the rows it reads
+import math
+f_max = max(float(r["F [N]"]) for r in rows)
+i_max = 0
+for r in rows:
+    f = float(r["F [N]"])
+    if f >= 0.1 * f_max:
+        i_ref = (0.01 / 2e-3) * 2e-3 * math.sqrt(2000 / (f / (math.pi * 2e-3 ** 2 / 4)))
+        assert abs(float(r["inertial_number [-]"]) / i_ref - 1) < 1e-6, (r, i_ref)
+        i_max = max(i_max, i_ref)
+assert abs(c["max_inertial_number"] / i_max - 1) < 1e-6 and i_max > 1e-3, (c["max_inertial_number"], i_max)
+assert c["quasi_static"] is False and c["rows_above_inertial_limit"] > 0, c
 series = open(d + "/series.csv").readline()
 assert "crush.F [N]" in series and "crush.W_plates [J]" in series, series
 PY
+
+grep -q "crush: inertial number up to .* > inertial_limit = 0.001" "$work/sphere.log" || fail "sphere: no inertial warning"
+# the same with a looser limit: quasi-static, no warning
+"$granum" run "$cases/crush_sphere.toml" --out "$work/sphere_qs" -q --set crush.inertial_limit=0.01 > "$work/sphere_qs.log" 2>&1
+grep -q "inertial number up to" "$work/sphere_qs.log" && fail "sphere: inertial warning below the limit"
+grep -q '"quasi_static": true' "$work/sphere_qs/run.json" || fail "sphere: not quasi-static with inertial_limit = 0.01"
 
 "$granum" run "$cases/crush_packing.toml" --out "$work/block" -q > "$work/block.log" 2>&1
 rc=$?
