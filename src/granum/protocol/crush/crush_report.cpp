@@ -36,10 +36,16 @@ struct Results {
 
 Results analyse(const CrushSpec& e, const CrushRecord& r) {
   Results out;
+  // the rows from the geometric first touch on (s >= 0): before it the bottom plate carries at
+  // most the granule's weight, which is no part of the compression curve
   std::vector<double> s, f;
-  for (const auto& row : r.curve) {
+  std::vector<std::size_t> at;  // their index in r.curve
+  for (std::size_t k = 0; k < r.curve.size(); ++k) {
+    const CrushRow& row = r.curve[k];
+    if (!(row.s >= 0)) continue;
     s.push_back(row.s);
     f.push_back(row.f);
+    at.push_back(k);
     if (row.f > out.f_max) {
       out.f_max = row.f;
       out.s_at_f_max = row.s;
@@ -47,17 +53,17 @@ Results analyse(const CrushSpec& e, const CrushRecord& r) {
   }
   out.breakage = measure::find_breakage(s, f, e.breakage_drop, e.breakage_min * out.f_max);
   if (out.breakage.found) {
-    out.w_b = r.curve[out.breakage.peak].work;
+    out.w_b = r.curve[at[out.breakage.peak]].work;
     out.sigma_b = measure::nominal_strength(out.breakage.f_b, r.d);
     out.sigma_t = measure::hiramatsu_oka_strength(out.breakage.f_b, r.d);
   }
   // the elastic part: before the breakage peak (before the largest force without a breakage)
   const double f_ref = out.breakage.found ? out.breakage.f_b : out.f_max;
-  std::size_t end = r.curve.size();
+  std::size_t end = s.size();
   if (out.breakage.found) end = out.breakage.peak + 1;
   out.hertz = measure::fit_hertz(s, f, r.d, e.hertz_fit_to * f_ref, end);
   for (const auto& row : r.curve) {
-    if (!(out.f_max > 0) || row.f < e.check_from * out.f_max) continue;
+    if (!(row.s >= 0) || !(out.f_max > 0) || row.f < e.check_from * out.f_max) continue;
     ++out.rows_checked;
     if (std::isfinite(row.inertial)) {
       out.max_inertial = std::max(out.max_inertial, row.inertial);
