@@ -7,6 +7,7 @@
 #  - a 3 x 3 x 3 block of spheres, both plates moving: the force follows the series-Hertz law of
 #    its 9 columns within 2 % and the energy balance holds within 2 %; SIGKILL between two
 #    checkpoints and `granum restart` give crush.csv and series.csv byte for byte;
+#  - a pile settled on the bottom plate under gravity starts without error, results from s >= 0;
 #  - a plate placed inside the granule: exit 2, naming the file, the key and the overlap.
 # Usage: crush_test.sh GRANUM_BINARY CASES_DIR WORK_DIR
 set -u
@@ -95,6 +96,21 @@ for r in rows:
         assert abs(float(r["F_top [N]"]) - float(r["F_bottom [N]"])) < 0.02 * f, r
         n += 1
 assert n > 10, n
+PY
+
+# a pile settled on the bottom plate under gravity: no start error, the bottom plate not moved,
+# the results from s >= 0 only
+"$granum" run "$cases/crush_settled.toml" --out "$work/settled" -q > "$work/settled.log" 2>&1
+rc=$?
+[[ $rc -eq 0 || $rc -eq 5 ]] || { cat "$work/settled.log"; fail "settled: exit status $rc"; }
+grep -q "crush_start" "$work/settled/events.csv" || fail "settled: no crush_start event"
+grep -q "bottom plate 'bottom' moved" "$work/settled/events.csv" && fail "settled: the bottom plate was moved"
+$py - "$work/settled" << 'PY' || fail "settled: checks failed"
+import json, sys
+c = json.load(open(sys.argv[1] + "/run.json"))["crush"]
+assert c["started"] and c["grains"] == 40, c
+assert c["s_b"] is None or c["s_b"] >= 0, c["s_b"]
+assert c["s_at_f_max"] >= 0, c["s_at_f_max"]
 PY
 
 # SIGKILL between two checkpoints, then restart: the same files, byte for byte (a finer step makes
