@@ -29,3 +29,7 @@ add_test(NAME io_plot_oedometer COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_
 set_tests_properties(io_plot_oedometer PROPERTIES LABELS unit)
 granum_test(io_granule_file unit granule_file_test.cpp)
 target_link_libraries(io_granule_file PRIVATE granum::io)
+# `granum plot`'s crushing-test figures (scripts/plots/crush.py) on a constructed F(s) curve.
+add_test(NAME io_plot_crush COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/crush_plot_test.py
+         ${PROJECT_SOURCE_DIR}/scripts/granum_plot.py)
+set_tests_properties(io_plot_crush PROPERTIES LABELS unit)

@@ -87,3 +87,9 @@ set_tests_properties(program_blowup PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_
 # the key tables of [[wall]], [[particles]] and [[stage]] are what their readers accept
 granum_test(program_object_keys unit object_keys_test.cpp)
 target_link_libraries(program_object_keys PRIVATE granum::app)
+# [crush]: one elastic sphere (Hertz fit, energy balance, exit 5 without breakage), a block of
+# spheres (series Hertz, energy balance, SIGKILL + restart bitwise), a plate inside the granule
+add_test(NAME program_crush
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/crush_test.sh $<TARGET_FILE:granum> ${CMAKE_CURRENT_SOURCE_DIR}/cases
+                 ${CMAKE_CURRENT_BINARY_DIR}/crush_work)
+set_tests_properties(program_crush PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 120)
