@@ -1,18 +1,27 @@
-// The bond adapter (bond_view.hpp). Main has no bond table yet: no bonds, nothing broken, no
-// energy. At the merge of the bond work the lead replaces these bodies with reads of the bond
-// table (its intact rows by id pair, its broken counts by mode, its elastic energy). With the
-// bond work's API as it stands (sim/bond_table.hpp, Simulation::bonds, bond_counts, bond_energy):
-//   intact_bonds: for each row r of sim.bonds() with intact[r]: (id_i[r], id_j[r]), then sort
-//   bond_counts:  const auto c = sim.bond_counts(); return {c.intact, c.tension, c.shear};
-//   bond_energy:  return sim.bond_energy();
+// The bond adapter (bond_view.hpp): reads of the bond table (sim/bond_table.hpp). Bonds whose
+// grain was removed are neither intact nor counted as broken.
 #include "granum/protocol/crush/bond_view.hpp"
+
+#include <algorithm>
+
+#include "granum/sim/simulation.hpp"
 
 namespace granum::protocol::crush {
 
-std::vector<std::pair<std::int64_t, std::int64_t>> intact_bonds(const sim::Simulation&) { return {}; }
+std::vector<std::pair<std::int64_t, std::int64_t>> intact_bonds(const sim::Simulation& sim) {
+  const auto& b = sim.bonds();
+  std::vector<std::pair<std::int64_t, std::int64_t>> out;
+  for (std::size_t r = 0; r < b.size(); ++r)
+    if (b.intact[r]) out.emplace_back(b.id_i[r], b.id_j[r]);
+  std::sort(out.begin(), out.end());
+  return out;
+}
 
-BondCounts bond_counts(const sim::Simulation&) { return {}; }
+BondCounts bond_counts(const sim::Simulation& sim) {
+  const auto c = sim.bond_counts();
+  return {c.intact, c.tension, c.shear};
+}
 
-double bond_energy(const sim::Simulation&) { return 0; }
+double bond_energy(const sim::Simulation& sim) { return sim.bond_energy(); }
 
 }  // namespace granum::protocol::crush

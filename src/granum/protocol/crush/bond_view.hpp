@@ -1,9 +1,7 @@
 // What the crushing test reads about parallel bonds, in one place: the intact bond pairs, the
 // broken counts by mode, the elastic energy in the bonds.
 //
-// The bond table (parallel bonds, issue 9 point 1) is not on main yet: on main every function
-// here returns an empty list or zero, and the test runs on contacts only. The lead wires these
-// to the bond table (sim/) at the merge; nothing else in protocol/crush/ names bonds.
+// They read the bond table (sim/bond_table.hpp); nothing else in protocol/crush/ names bonds.
 #pragma once
 #include <cstdint>
 #include <utility>
