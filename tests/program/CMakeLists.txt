@@ -7,6 +7,10 @@ granum_test(program_bond_section unit bond_section_test.cpp)
 target_link_libraries(program_bond_section PRIVATE granum::app)
 target_compile_definitions(program_bond_section PRIVATE GRANUM_PROGRAM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
+# [[particles]] granule = { ... } and [[wall]] type = "sphere": build, run, porosity, save and load
+granum_test(program_granule_case unit granule_case_test.cpp)
+target_link_libraries(program_granule_case PRIVATE granum::app)
+
 granum_test(program_runner unit runner_test.cpp)
 target_link_libraries(program_runner PRIVATE granum::app)
 target_compile_definitions(program_runner PRIVATE GRANUM_PROGRAM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -74,6 +74,12 @@ point = [0.01, 0.01, 0.05]
 normal = [0, 0, -1]
 radius = 0.01
 servo = { force = 1, max_speed = 0.01 }
+[[wall]]
+name = "ball"
+type = "sphere"
+material = "steel"
+point = [0.3, 0.3, 0.3]
+radius = 0.0011
 
 [[particles]]
 lattice = { origin = [0.008, 0.008, 0.0015], spacing = [0.003, 0.003, 0.003], counts = [2, 2, 2] }
@@ -118,6 +124,9 @@ count = 2
 [[particles]]
 lattice = { origin = [0.1, 0.1, 0.1], spacing = [0.003, 0.003, 0.003], counts = [1, 1, 1] }
 diameter = 0.002
+material = "glass"
+[[particles]]
+granule = { diameter = 2e-3, primaries = 300, porosity = 0.45, center = [0.3, 0.3, 0.3], seed = 3, gap_tolerance = 0.01, growth_friction = 0.5, overlap_bound = 1e-3, max_steps = 100000, strict = true, save = "granule.csv", diameter_distribution = { kind = "uniform_number", d_min = 1e-4, d_max = 1.2e-4 } }
 material = "glass"
 
 [[stage]]
@@ -166,6 +175,7 @@ const std::map<std::string, std::string> table_place{
     {"wall_disk", "wall[2]"},
     {"wall_cylinder", "wall[3]"},
     {"wall_box", "wall[4]"},
+    {"wall_sphere", "wall[6]"},
     {"wall_motion", "wall[1]"},
     {"wall_velocity_table", "wall[2].velocity_table"},
     {"wall_servo", "stage[2].walls.lid.servo"},
@@ -174,6 +184,8 @@ const std::map<std::string, std::string> table_place{
     {"particles_dump", "particles[5]"},
     {"particles_grains", "particles[1]"},
     {"particles_random", "particles[3]"},
+    {"particles_granule", "particles[10]"},
+    {"particles_granule_spec", "particles[10].granule"},
     {"particles_lattice", "particles[1].lattice"},
     {"particles_region", "particles[3].random"},
     {"particles_cylinder", "particles[2].random.cylinder"},
@@ -194,6 +206,7 @@ const std::map<std::string, std::string> key_place{
     {"particles.file", "particles[4]"},
     {"particles.dump", "particles[5]"},
     {"particles.random", "particles[3]"},
+    {"particles.granule", "particles[10]"},
     {"particles.stage", "particles[2]"},
     {"particles_grains.diameter", "particles[9]"},
     {"particles_random.diameter_range", "particles[8]"},
@@ -314,7 +327,7 @@ TEST(ObjectKeys, GranumKeysPrintsASectionWithItsVariants) {
   std::vector<std::string> wall;
   for (const KeyTable* t : all_key_tables())
     if (t->section == "wall" || t->group == "wall") wall.push_back(t->section);
-  EXPECT_EQ(wall.size(), 8u);
+  EXPECT_EQ(wall.size(), 9u);
   for (const KeyTable* t : object_tables())
     for (const KeySpec& k : t->keys) EXPECT_FALSE(k.doc.empty()) << t->section << "." << k.name;
 }

@@ -13,6 +13,7 @@
 #include "granum/app/unit_sanity.hpp"
 #include "granum/core/error.hpp"
 #include "granum/integrate/time_step.hpp"
+#include "granum/io/granule_file.hpp"
 #include "granum/io/particle_io.hpp"
 
 namespace granum::app {
@@ -39,9 +40,10 @@ std::vector<walls::Wall> make_walls(const WallSpec& s, int material) {
     return out;
   }
   w.name = s.name;
-  w.kind = s.type == "plane"  ? walls::WallKind::plane
-           : s.type == "disk" ? walls::WallKind::disk
-                              : walls::WallKind::cylinder;
+  w.kind = s.type == "plane"    ? walls::WallKind::plane
+           : s.type == "disk"   ? walls::WallKind::disk
+           : s.type == "sphere" ? walls::WallKind::sphere
+                                : walls::WallKind::cylinder;
   w.point = s.point;
   w.normal = s.normal;
   w.radius = s.radius;
@@ -121,6 +123,8 @@ std::vector<io::ImportedParticle> import(const CaseConfig& c, const ParticleSour
 // random) get 1e-9 R (rounding); imported grains the source's overlap_tolerance, since a settled
 // packing (particles_final.csv) rests on its walls with the small overlap that carries its weight.
 real_t wall_tolerance(const ParticleSourceSpec& s) {
+  // a granule's primaries rest on its container with the overlaps the builder relaxed
+  if (s.kind == SourceKind::granule) return 10 * s.granule.overlap_bound;
   const bool imported = s.kind == SourceKind::file || s.kind == SourceKind::dump;
   return imported ? std::max<real_t>(1e-9, s.overlap_tolerance) : 1e-9;
 }
@@ -195,14 +199,18 @@ std::vector<int> wall_spec_of(const CaseConfig& c, const sim::Simulation& sim) {
 // E[r^3] of r uniform in [a, b] [m^3]
 real_t mean_cube(real_t a, real_t b) { return b > a ? (b * b * b * b - a * a * a * a) / (4 * (b - a)) : a * a * a; }
 
+real_t granule_r_min(const CaseConfig& c, std::size_t k, GranuleCache& cache);  // below
+
 // Rayleigh step of the smallest grain of a source [s].
-real_t source_rayleigh(const CaseConfig& c, const ParticleSourceSpec& s) {
+real_t source_rayleigh(const CaseConfig& c, std::size_t k, GranuleCache& cache) {
+  const ParticleSourceSpec& s = c.sources[k];
   auto step = [&](real_t r, int m) {
     const state::Material& mm = c.materials[static_cast<std::size_t>(m)].m;
     return integrate::rayleigh_step(r, mm.density, mm.shear_modulus(), mm.nu);
   };
   if (s.kind == SourceKind::lattice || s.kind == SourceKind::random)
     return step(s.r_min, material_index(c, s.material));
+  if (s.kind == SourceKind::granule) return step(granule_r_min(c, k, cache), material_index(c, s.material));
   real_t best = std::numeric_limits<real_t>::max();
   for (const auto& p : import(c, s)) best = std::min(best, step(p.init.radius, p.init.material));
   return best;
@@ -219,9 +227,82 @@ void add_walls(const CaseConfig& c, BuiltCase& b) {
   }
 }
 
+// The builder's InputError ("granule: KEY = VALUE: why") at the key of the case file.
+[[noreturn]] void granule_error(const ParticleSourceSpec& s, const std::string& what) {
+  std::string msg = what.rfind("granule: ", 0) == 0 ? what.substr(9) : what;
+  std::string key = msg.substr(0, msg.find(' '));
+  const std::string spec_key = key;
+  if (key == "count") key = "primaries";
+  if (key == "sizes") key = "diameter_distribution";
+  if (key != spec_key) msg = key + msg.substr(spec_key.size());
+  const auto it = s.where_key.find(key);
+  const std::string at = it != s.where_key.end() ? it->second : s.where;
+  throw InputError(fmt::format("{}: {}.{}", at, s.granule_path, msg));
+}
+
+// Smallest primary radius of a granule source: the built granule's, or (not built: granum check)
+// the radius the builder's step 1 gives, D ((1 - phi)/N)^(1/3) / 2 for equal primaries, and the
+// distribution's d_min scaled by (V_solid / (N E[V]))^(1/3) for a distribution [m].
+real_t granule_r_min(const CaseConfig& c, std::size_t k, GranuleCache& cache) {
+  const ParticleSourceSpec& s = c.sources[k];
+  const generate::GranuleSpec& g = s.granule;
+  if (cache.build) {
+    const auto& r = granule_of(c, k, cache).radius;
+    return *std::min_element(r.begin(), r.end());
+  }
+  if (s.dist.kind.empty()) return 0.5 * g.diameter * std::cbrt((1 - g.porosity) / static_cast<real_t>(g.count));
+  if (g.count == 0) return 0.5 * s.dist.d_min;
+  const real_t v_solid = (1 - g.porosity) * g.diameter * g.diameter * g.diameter;  // x pi/6
+  return 0.5 * s.dist.d_min * std::cbrt(v_solid / (static_cast<real_t>(g.count) * make_distribution(s.dist).mean_d3()));
+}
+
+// Primaries of a granule source (built, or not built: none), planned count when not built.
+std::int64_t granule_count(const CaseConfig& c, std::size_t k, GranuleCache& cache) {
+  const ParticleSourceSpec& s = c.sources[k];
+  if (cache.build) return static_cast<std::int64_t>(granule_of(c, k, cache).x.size());
+  if (s.granule.count > 0 || s.dist.kind.empty()) return static_cast<std::int64_t>(s.granule.count);
+  const real_t d = s.granule.diameter;
+  return std::llround((1 - s.granule.porosity) * d * d * d / make_distribution(s.dist).mean_d3());
+}
+
 }  // namespace
 
-std::int64_t insert_sources(const CaseConfig& c, sim::Simulation& sim, const std::string& stage) {
+const generate::Granule& granule_of(const CaseConfig& c, std::size_t k, GranuleCache& cache) {
+  if (auto it = cache.built.find(k); it != cache.built.end()) return it->second;
+  const ParticleSourceSpec& s = c.sources[k];
+  generate::GranuleSpec spec = s.granule;
+  if (!s.dist.kind.empty()) spec.sizes = make_distribution(s.dist);
+  generate::Granule g;
+  try {
+    g = generate::build_granule(spec);
+  } catch (const InputError& e) {
+    granule_error(s, e.what());
+  }
+  std::string saved;
+  if (!s.save.empty()) {
+    try {
+      io::write_granule(s.save, g, s.material);
+    } catch (const std::exception& e) {
+      const auto it = s.where_key.find("save");
+      throw InputError(fmt::format("{}: {}.save: cannot write the granule file '{}': {}",
+                                   it != s.where_key.end() ? it->second : s.where, s.granule_path, s.save, e.what()));
+    }
+    saved = fmt::format("; saved to {}", s.save);
+  }
+  cache.events.emplace_back(
+      "granule",
+      fmt::format("{}: built a granule of {} primaries, D = {:.6g} m: porosity {:.6f} (target {:.6g}, lens-corrected "
+                  "{:.6f}), coordination {:.4g} touching, {} bond pairs within gap {:.3g} (coordination {:.4g}), {} "
+                  "isolated, mean/max overlap {:.3g}/{:.3g} R, {} jams (final friction {:.3g}), {} steps, {:.3g} s{}",
+                  s.where, g.x.size(), spec.diameter, g.porosity, spec.porosity, g.porosity_lens_corrected,
+                  g.coordination, g.bond_pairs, spec.gap_tolerance, g.bond_coordination, g.isolated, g.mean_overlap,
+                  g.max_overlap, g.jams, g.final_friction, g.steps, g.wall_time, saved));
+  for (const auto& w : g.warnings) cache.events.emplace_back("warning", fmt::format("{}: granule: {}", s.where, w));
+  return cache.built.emplace(k, std::move(g)).first->second;
+}
+
+std::int64_t insert_sources(const CaseConfig& c, sim::Simulation& sim, const std::string& stage,
+                            GranuleCache& granules) {
   const std::vector<int> wall_spec = wall_spec_of(c, sim);
   std::int64_t added = 0;
   const std::size_t first_new = sim.particles().n_owned();
@@ -231,7 +312,19 @@ std::int64_t insert_sources(const CaseConfig& c, sim::Simulation& sim, const std
     if (s.stage != stage || s.pour) continue;  // pours are run by the runner, in batches
     std::vector<state::ParticleInit> ps;
     std::vector<int> lines;
-    if (s.kind == SourceKind::lattice) {
+    if (s.kind == SourceKind::granule) {
+      if (!granules.build) continue;
+      const generate::Granule& g = granule_of(c, k, granules);
+      const int m = material_index(c, s.material);
+      ps.reserve(g.x.size());
+      for (std::size_t j = 0; j < g.x.size(); ++j) {
+        state::ParticleInit p;
+        p.radius = g.radius[j];
+        p.material = m;
+        p.x = g.x[j] + s.center;
+        ps.push_back(p);
+      }
+    } else if (s.kind == SourceKind::lattice) {
       ps = lattice_particles(s, material_index(c, s.material));
     } else if (s.kind == SourceKind::random) {
       // one stream per source, so that adding a source leaves the others' grains unchanged
@@ -296,18 +389,22 @@ BuiltCase build_case(const CaseConfig& c, const BuildOptions& opt) {
   b.warnings = unit_warnings(c);  // first: a unit slip is the likely cause of what follows
   b.dt_rayleigh = std::numeric_limits<real_t>::max();
   real_t dt_bond = std::numeric_limits<real_t>::max();  // [bonds] (bond_section.hpp)
-  for (const auto& s : c.sources) {
+  b.granules.build = opt.granules;
+  for (std::size_t k = 0; k < c.sources.size(); ++k) {
+    const ParticleSourceSpec& s = c.sources[k];
     // requests that cannot be placed are refused before any work (initial_overlaps.hpp)
     if (s.pour)
       check_source_bounded(s, pi / 6 * make_distribution(s.dist).mean_d3());
     else if (s.kind == SourceKind::random)
       check_source_bounded(s, (4.0 / 3.0) * pi * mean_cube(s.r_min, s.r_max));
-    b.dt_rayleigh = std::min(b.dt_rayleigh, source_rayleigh(c, s));
-    if (c.bonds && (s.kind == SourceKind::lattice || s.kind == SourceKind::random))
-      dt_bond =
-          std::min(dt_bond, bond_step(c.bonds->params, s.r_min,
-                                      c.materials[static_cast<std::size_t>(material_index(c, s.material))].m.density));
-    if (s.kind == SourceKind::lattice)
+    b.dt_rayleigh = std::min(b.dt_rayleigh, source_rayleigh(c, k, b.granules));
+    if (c.bonds && (s.kind == SourceKind::lattice || s.kind == SourceKind::random || s.kind == SourceKind::granule))
+      dt_bond = std::min(
+          dt_bond, bond_step(c.bonds->params, s.kind == SourceKind::granule ? granule_r_min(c, k, b.granules) : s.r_min,
+                             c.materials[static_cast<std::size_t>(material_index(c, s.material))].m.density));
+    if (s.kind == SourceKind::granule)
+      b.planned_particles += granule_count(c, k, b.granules);
+    else if (s.kind == SourceKind::lattice)
       b.planned_particles += static_cast<std::int64_t>(s.counts[0]) * s.counts[1] * s.counts[2];
     else if (s.pour)
       b.planned_particles +=
@@ -349,7 +446,7 @@ BuiltCase build_case(const CaseConfig& c, const BuildOptions& opt) {
   cfg.max_overlap = ss.max_overlap;
   b.sim = std::make_unique<sim::Simulation>(std::move(mats), cfg);
   add_walls(c, b);
-  insert_sources(c, *b.sim, "");
+  insert_sources(c, *b.sim, "", b.granules);
   for (auto& w : check_end_conditions(c, b)) b.warnings.push_back(std::move(w));
   return b;
 }

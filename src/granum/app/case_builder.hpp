@@ -8,12 +8,22 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "granum/app/case_config.hpp"
 #include "granum/sim/simulation.hpp"
 
 namespace granum::app {
+
+// The granules of the case's granule sources (generate::build_granule), each built once and kept
+// by source index, centred at the origin as built (and as saved); `events` are the builds' reports
+// ("granule", "warning") that the runner has not yet recorded in events.csv.
+struct GranuleCache {
+  bool build = true;  // false (granum check): granule sources are neither built nor inserted
+  std::map<std::size_t, generate::Granule> built;
+  std::vector<std::pair<std::string, std::string>> events;
+};
 
 struct BuiltCase {
   std::unique_ptr<sim::Simulation> sim;
@@ -23,17 +33,24 @@ struct BuiltCase {
   real_t dt = 0;                                  // [s]
   std::int64_t planned_particles = 0;             // grains of all sources (random by volume: estimate)
   std::vector<std::string> warnings;
+  GranuleCache granules;
 };
 
 struct BuildOptions {
   bool particles = true;  // false for a restart: the checkpoint brings the grains
+  bool granules = true;   // false (granum check): granule sources are not built (their size is estimated)
 };
 
 BuiltCase build_case(const CaseConfig& c, const BuildOptions& opt = {});
 
 // Adds the grains of the sources bound to `stage` ("" for those before the first stage), placed
 // against the grains and walls the simulation holds now. Returns how many were added.
-std::int64_t insert_sources(const CaseConfig& c, sim::Simulation& sim, const std::string& stage);
+// Granule sources are built on first use and kept in `granules`.
+std::int64_t insert_sources(const CaseConfig& c, sim::Simulation& sim, const std::string& stage,
+                            GranuleCache& granules);
+
+// The granule of granule source k: built (and saved when the source asks) on first use, then kept.
+const generate::Granule& granule_of(const CaseConfig& c, std::size_t k, GranuleCache& granules);
 
 // Grains that lie in a wall (or outside [domain]): an InputError naming the source and the wall.
 void check_room(const CaseConfig& c, const ParticleSourceSpec& s, const std::vector<state::ParticleInit>& ps,

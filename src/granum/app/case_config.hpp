@@ -6,6 +6,7 @@
 // no room, an insertion that cannot place its grains) still point into the case file.
 #pragma once
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -13,6 +14,7 @@
 
 #include "granum/contact/contact_law.hpp"
 #include "granum/core/domain.hpp"
+#include "granum/generate/granule.hpp"
 #include "granum/sim/bond_table.hpp"
 #include "granum/state/material.hpp"
 #include "granum/walls/wall.hpp"
@@ -67,9 +69,9 @@ struct MotionSpec {
 
 struct WallSpec {
   std::string name;
-  std::string type;  // plane | disk | cylinder | box
+  std::string type;  // plane | disk | cylinder | sphere | box
   std::string material;
-  Vec3 point{}, normal{0, 0, 1};
+  Vec3 point{}, normal{0, 0, 1};  // a sphere: its centre
   real_t radius = 0, length = 0;
   Vec3 lo{}, hi{};                // box
   std::vector<std::string> open;  // box faces left out: xlo xhi ylo yhi zlo zhi
@@ -77,7 +79,7 @@ struct WallSpec {
   std::string where;
 };
 
-enum class SourceKind { file, dump, lattice, random };
+enum class SourceKind { file, dump, lattice, random, granule };
 
 // A grain size distribution (generate/size_distribution.hpp), diameters [m].
 struct DistributionSpec {
@@ -117,6 +119,14 @@ struct ParticleSourceSpec {
   real_t cyl_radius = 0, cyl_height = 0;  // [m]
   DistributionSpec dist;
   real_t batch_every = 0;  // [s]; 0: one batch (left-over grains are an error)
+  // granule (generate::build_granule, built when the case is built): the builder's spec (its
+  // sizes from `dist` when dist.kind is set, its seed [simulation] seed unless given), the centre
+  // it is moved to, and the granule file to save (resolved against the case file's folder; "" none)
+  generate::GranuleSpec granule;
+  Vec3 center{};
+  std::string save;
+  std::string granule_path;                      // "particles[2].granule", for the builder's errors
+  std::map<std::string, std::string> where_key;  // granule key -> FILE:LINE:COL of its value
   std::string where;
 };
 

@@ -21,6 +21,7 @@ const KeyTable& wall_keys();
 const KeyTable& wall_plane_keys();
 const KeyTable& wall_disk_keys();
 const KeyTable& wall_cylinder_keys();
+const KeyTable& wall_sphere_keys();
 const KeyTable& wall_box_keys();
 const KeyTable& wall_motion_keys();
 const KeyTable& wall_velocity_table_keys();
@@ -33,10 +34,12 @@ const KeyTable& particles_import_keys();  // file and dump
 const KeyTable& particles_dump_keys();
 const KeyTable& particles_grains_keys();  // lattice and random
 const KeyTable& particles_random_keys();
-const KeyTable& particles_lattice_keys();   // lattice = { ... }
-const KeyTable& particles_region_keys();    // random = { ... }
-const KeyTable& particles_cylinder_keys();  // random = { cylinder = { ... } }
-const KeyTable& distribution_keys();        // diameter_distribution = { ... }
+const KeyTable& particles_granule_keys();       // granule: the [[particles]] keys
+const KeyTable& particles_granule_spec_keys();  // granule = { ... }
+const KeyTable& particles_lattice_keys();       // lattice = { ... }
+const KeyTable& particles_region_keys();        // random = { ... }
+const KeyTable& particles_cylinder_keys();      // random = { cylinder = { ... } }
+const KeyTable& distribution_keys();            // diameter_distribution = { ... }
 const KeyTable& distribution_uniform_keys();
 const KeyTable& distribution_sieve_keys();
 const KeyTable& distribution_mixture_keys();

@@ -334,15 +334,16 @@ CaseConfig parse_tree(toml::table& root, const std::string& text, const std::str
         fmt::format("{}: no [[particles]]; give at least one source (file, dump, lattice or random)", path));
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
   for (std::size_t k = 0; k < sources.size(); ++k) {
-    c.sources.push_back(read_source(*sources[k], indexed("particles", k)));
+    c.sources.push_back(read_source(*sources[k], indexed("particles", k), c.simulation.seed));
     ParticleSourceSpec& s = c.sources.back();
     TableReader r(*sources[k], indexed("particles", k), particles_tables());
     // lattice and random grains name their material; "" is no material, not the first one
-    if (s.kind == SourceKind::lattice || s.kind == SourceKind::random)
+    if (s.kind == SourceKind::lattice || s.kind == SourceKind::random || s.kind == SourceKind::granule)
       check_ref(r, "material", s.material, mat_names, "[[material]]");
     for (const auto& m : s.types) check_ref(r, "types", m, mat_names, "[[material]]");
     if (!s.stage.empty()) check_ref(r, "stage", s.stage, stage_names, "[[stage]]");
     if (!s.path.empty() && std::filesystem::path(s.path).is_relative()) s.path = (base / s.path).string();
+    if (!s.save.empty() && std::filesystem::path(s.save).is_relative()) s.save = (base / s.save).string();
   }
   for (const auto& s : c.sources) {
     if (s.material.empty()) continue;

@@ -130,6 +130,11 @@ int check_case(const CaseConfig& c, BuiltCase& b) {
   std::printf("grains:          %zu at the start, %lld over all sources\n", sim.particles().n_owned(),
               static_cast<long long>(b.planned_particles));
   std::printf("total mass:      %.6g kg (at the start)\n", mass);
+  for (const auto& s : c.sources)
+    if (s.kind == SourceKind::granule)
+      std::printf("granule:         %s: D = %.6g m, porosity %.4g, %s primaries; built by `granum run`, not by check\n",
+                  s.where.c_str(), s.granule.diameter, s.granule.porosity,
+                  s.granule.count > 0 ? std::to_string(s.granule.count).c_str() : "drawn");
   std::printf("materials:       %d; walls: %zu; contact law: %s (normal %s, damping %s, tangential %s, rolling %s)\n",
               sim.materials().size(), sim.walls().size(), c.preset.c_str(), contact::to_string(c.law.normal).c_str(),
               contact::to_string(c.law.damping).c_str(), contact::to_string(c.law.tangential).c_str(),

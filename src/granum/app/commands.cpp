@@ -202,7 +202,9 @@ int cmd_check(const RunArgs& a) {
   return guarded([&] {
     const CaseConfig c = load(a);
     set_threads(c.simulation.threads);
-    BuiltCase b = build_case(c);
+    BuildOptions bo;
+    bo.granules = false;  // a granule build takes seconds to minutes: check validates, `run` builds
+    BuiltCase b = build_case(c, bo);
     return check_case(c, b);
   });
 }

@@ -56,6 +56,10 @@ void check_initial_overlaps(const CaseConfig& c, const sim::Simulation& sim, std
   for (std::size_t r = 0; r < pairs.size(); ++r) {
     const auto i = static_cast<std::size_t>(pairs.i[r]), j = static_cast<std::size_t>(pairs.j[r]);
     if (i < first_new && j < first_new) continue;  // both settled already: not an initial overlap
+    // two primaries of one granule: the builder relaxed their overlaps (below its overlap_bound on average)
+    if (source_of(i) >= 0 && source_of(i) == source_of(j) &&
+        c.sources[static_cast<std::size_t>(source_of(i))].kind == SourceKind::granule)
+      continue;
     const real_t dist = norm(sim.config().domain.separation(p.x[i], p.x[j]));
     const real_t delta = p.radius[i] + p.radius[j] - dist;
     const real_t rmin = std::min(p.radius[i], p.radius[j]);

@@ -4,7 +4,8 @@
 // dump source) are checked, once, against each other and against the grains already in the
 // simulation, with the import rule: a pair overlaps when delta = R_i + R_j - |x_i - x_j| exceeds
 // tol * min(R_i, R_j), tol the larger overlap_tolerance of the two sources (1e-6 for a lattice or
-// random source). Two grains of different [[particles]] blocks at the same centre would otherwise
+// random source; two primaries of one granule source are not checked: the granule builder relaxed
+// them). Two grains of different [[particles]] blocks at the same centre would otherwise
 // get no force (no contact normal) and a few per cent overlap shoots a grain out at m/s.
 //
 // Bounded work: a random insertion (or pour) that asks for more grains than can ever fit is

@@ -33,6 +33,10 @@ std::vector<real_t> mean_radii(const CaseConfig& c, const sim::Simulation& sim) 
     for (const auto& s : c.sources) {
       if (s.material != c.materials[m].m.name) continue;
       if (s.kind == SourceKind::lattice) out[m] = s.r_min;
+      if (s.kind == SourceKind::granule)  // equal primaries: D ((1 - phi) / N)^(1/3) / 2
+        out[m] = s.granule.count > 0 && s.dist.kind.empty()
+                     ? 0.5 * s.granule.diameter * std::cbrt((1 - s.granule.porosity) / s.granule.count)
+                     : (!s.dist.kind.empty() ? 0.5 * std::cbrt(make_distribution(s.dist).mean_d3()) : 0);
       if (s.kind == SourceKind::random)
         out[m] =
             !s.dist.kind.empty() ? 0.5 * std::cbrt(make_distribution(s.dist).mean_d3()) : 0.5 * (s.r_min + s.r_max);

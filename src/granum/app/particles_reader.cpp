@@ -225,6 +225,41 @@ void read_random(const TableReader& r, ParticleSourceSpec& s) {
   }
 }
 
+// granule = { ... }: the builder's spec (generate::GranuleSpec); the granule is built by the case
+// builder, not here, so that `granum check` stays fast.
+void read_granule(const TableReader& r, ParticleSourceSpec& s, std::uint64_t seed) {
+  auto g = *r.opt_table("granule", {&particles_granule_spec_keys()});
+  s.material = r.string("material");
+  s.granule_path = g.path();
+  for (const auto& [k, v] : g.table()) s.where_key[std::string(k.str())] = where(v.source());
+  generate::GranuleSpec& gs = s.granule;
+  gs.diameter = g.number("diameter");
+  gs.porosity = g.number_or_default("porosity");
+  if (!g.has("primaries") && !g.has("diameter_distribution"))
+    g.fail_missing("primaries",
+                   "the number of primaries (an integer), or diameter_distribution = { kind = ... }, "
+                   "or both");
+  if (auto n = g.opt_integer("primaries")) gs.count = static_cast<std::size_t>(*n);
+  if (g.has("diameter_distribution")) {
+    s.dist = read_distribution(g);
+    if (!(s.dist.d_max < gs.diameter))
+      g.fail("diameter_distribution",
+             fmt::format("its largest primary ({:g} m) must be smaller than the granule's diameter ({:g} m)",
+                         s.dist.d_max, gs.diameter));
+  }
+  if (auto c = g.opt_vec3("center")) s.center = *c;
+  gs.seed = g.has("seed") ? static_cast<std::uint64_t>(*g.opt_integer("seed")) : seed;
+  gs.gap_tolerance = g.number_or_default("gap_tolerance");
+  gs.growth_friction = g.number_or_default("growth_friction");
+  gs.overlap_bound = g.number_or_default("overlap_bound");
+  gs.max_steps = g.integer_or_default("max_steps");
+  gs.strict = g.boolean_or("strict", true);
+  if (auto f = g.opt_string("save")) {
+    if (f->empty()) g.fail("save", "expected a file name");
+    s.save = *f;
+  }
+}
+
 // The key tables of a source kind, after the [[particles]] table itself.
 std::vector<const KeyTable*> kind_tables(SourceKind k) {
   switch (k) {
@@ -236,6 +271,8 @@ std::vector<const KeyTable*> kind_tables(SourceKind k) {
       return {&particles_grains_keys()};
     case SourceKind::random:
       return {&particles_grains_keys(), &particles_random_keys()};
+    case SourceKind::granule:
+      return {&particles_granule_keys()};
   }
   return {};
 }
@@ -243,13 +280,13 @@ std::vector<const KeyTable*> kind_tables(SourceKind k) {
 }  // namespace
 
 std::vector<const KeyTable*> particles_tables() {
-  return {&particles_keys(), &particles_import_keys(), &particles_dump_keys(), &particles_grains_keys(),
-          &particles_random_keys()};
+  return {&particles_keys(),        &particles_import_keys(), &particles_dump_keys(),
+          &particles_grains_keys(), &particles_random_keys(), &particles_granule_keys()};
 }
 
-ParticleSourceSpec read_source(const toml::table& t, const std::string& path) {
+ParticleSourceSpec read_source(const toml::table& t, const std::string& path, std::uint64_t seed) {
   ParticleSourceSpec s;
-  const std::vector<std::string> kinds{"file", "dump", "lattice", "random"};  // SourceKind's order
+  const std::vector<std::string> kinds{"file", "dump", "lattice", "random", "granule"};  // SourceKind's order
   int kind = -1;
   for (std::size_t k = 0; k < kinds.size(); ++k)
     if (t.contains(kinds[k])) {
@@ -264,7 +301,7 @@ ParticleSourceSpec read_source(const toml::table& t, const std::string& path) {
     TableReader probe(t, path, particles_tables());
     throw InputError(
         fmt::format("{}: [{}] needs exactly one particle source: file = \"grains.csv\", dump = \"dump.liggghts\", "
-                    "lattice = {{ ... }} or random = {{ ... }}",
+                    "lattice = {{ ... }}, random = {{ ... }} or granule = {{ ... }}",
                     where(t.source()), path));
   }
   s.kind = static_cast<SourceKind>(kind);
@@ -296,6 +333,9 @@ ParticleSourceSpec read_source(const toml::table& t, const std::string& path) {
       break;
     case SourceKind::random:
       read_random(r, s);
+      break;
+    case SourceKind::granule:
+      read_granule(r, s, seed);
       break;
   }
   return s;

@@ -112,6 +112,8 @@ void write_case_json(JsonWriter& j, const CaseConfig& c) {
       j.vec("lo", w.lo.x, w.lo.y, w.lo.z).vec("hi", w.hi.x, w.hi.y, w.hi.z).begin_array("open");
       for (const auto& f : w.open) j.value({}, f);
       j.end_array();
+    } else if (w.type == "sphere") {
+      j.vec("point", w.point.x, w.point.y, w.point.z).value("radius", w.radius);
     } else {
       j.vec("point", w.point.x, w.point.y, w.point.z)
           .vec(w.type == "cylinder" ? "axis" : "normal", w.normal.x, w.normal.y, w.normal.z);
@@ -122,7 +124,7 @@ void write_case_json(JsonWriter& j, const CaseConfig& c) {
     j.end_object();
   }
   j.end_array().begin_array("particles");
-  const char* kinds[] = {"file", "dump", "lattice", "random"};
+  const char* kinds[] = {"file", "dump", "lattice", "random", "granule"};
   for (const auto& p : c.sources) {
     j.begin_object().value("source", kinds[static_cast<int>(p.kind)]).value("stage", p.stage);
     if (!p.path.empty()) j.value("path", p.path);
@@ -132,6 +134,17 @@ void write_case_json(JsonWriter& j, const CaseConfig& c) {
           .vec("spacing", p.spacing.x, p.spacing.y, p.spacing.z)
           .vec("counts", p.counts[0], p.counts[1], p.counts[2])
           .value("radius", p.r_min);
+    if (p.kind == SourceKind::granule) {
+      const auto& g = p.granule;
+      j.begin_object("granule").value("diameter", g.diameter).value("porosity", g.porosity);
+      j.value("primaries", static_cast<std::int64_t>(g.count)).vec("center", p.center.x, p.center.y, p.center.z);
+      if (!p.dist.kind.empty()) j.value("diameter_distribution", p.dist.kind);
+      j.value("seed", static_cast<std::int64_t>(g.seed)).value("gap_tolerance", g.gap_tolerance);
+      j.value("growth_friction", g.growth_friction).value("overlap_bound", g.overlap_bound);
+      j.value("max_steps", g.max_steps).value("strict", g.strict);
+      if (!p.save.empty()) j.value("save", p.save);
+      j.end_object();
+    }
     if (p.kind == SourceKind::random) {
       if (p.cylinder) {
         j.begin_object("cylinder").vec("center", p.cyl_center.x, p.cyl_center.y, 0).value("radius", p.cyl_radius);
@@ -292,6 +305,18 @@ std::string run_json(const CaseConfig& c, const BuiltCase& b, const RunnerState&
   for (const auto& w : sim.walls()) j.value({}, w.name);
   j.end_array();
   pair_table_json(j, pair_table(c, sim));  // effective pair values, docs/output.md
+  j.begin_array("granules");               // the builds of the granule sources (generate/granule.hpp)
+  for (const auto& [k, g] : b.granules.built) {
+    j.begin_object().value("source", static_cast<std::int64_t>(k + 1));
+    j.value("primaries", static_cast<std::int64_t>(g.x.size())).value("diameter", g.spec.diameter);
+    j.value("porosity", g.porosity).value("porosity_target", g.spec.porosity);
+    j.value("porosity_lens_corrected", g.porosity_lens_corrected).value("coordination", g.coordination);
+    j.value("contacts", g.contacts).value("bond_pairs", g.bond_pairs).value("bond_coordination", g.bond_coordination);
+    j.value("isolated", g.isolated).value("mean_overlap", g.mean_overlap).value("max_overlap", g.max_overlap);
+    j.value("jams", g.jams).value("final_friction", g.final_friction).value("steps", g.steps);
+    j.value("build_seconds", g.wall_time).end_object();
+  }
+  j.end_array();
   j.end_object();
   j.begin_object("timings").value("wall_seconds", t.wall_seconds).value("segment_wall_seconds", t.segment_wall_seconds);
   j.value("segment_steps", t.segment_steps)

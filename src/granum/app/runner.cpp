@@ -209,6 +209,22 @@ void Runner::warn(const std::string& message) {
   std::fprintf(stderr, "granum: warning: %s\n", message.c_str());
 }
 
+// The granule builds' reports (case_builder.hpp, GranuleCache): events.csv and stderr.
+void Runner::record_granule_events() {
+  for (const auto& [kind, message] : b_.granules.events) {
+    if (kind == "warning") {
+      warn(message);
+      continue;
+    }
+    event(kind, message);
+    if (!o_.quiet) {
+      progress_.clear();
+      std::fprintf(stderr, "granum: %s\n", message.c_str());
+    }
+  }
+  b_.granules.events.clear();
+}
+
 void Runner::begin_stage() {
   sim::Simulation& sim = *b_.sim;
   const StageSpec& s = c_.stages[st_.stage];
@@ -218,7 +234,8 @@ void Runner::begin_stage() {
   r.step_start = sim.step_count();
   st_.stages.push_back(r);
   if (s.remove_above) level(s);
-  const std::int64_t added = insert_sources(c_, sim, s.name);
+  const std::int64_t added = insert_sources(c_, sim, s.name, b_.granules);
+  record_granule_events();
   const std::int64_t bonded = create_stage_bonds(c_.bonds, sim, s.name);  // after the stage's grains
   if (bonded >= 0) event("bonds", fmt::format("created {} parallel bonds", bonded));
   if (st_.stage == 0) start_pours("");  // pours without a stage begin with the first
@@ -556,6 +573,7 @@ RunOutcome Runner::run() {
     event("run_start", fmt::format("case {}, {} stages, dt = {:.4g} s = {:.3g} dt_Rayleigh", c_.path, c_.stages.size(),
                                    st_.dt, st_.dt / st_.dt_rayleigh));
     for (const auto& w : b_.warnings) warn(w);
+    record_granule_events();
   }
   if (c_.output.vtk) {
     io::VtkOptions vo;

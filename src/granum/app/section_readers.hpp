@@ -32,7 +32,7 @@ PairSpec read_pair(const TableReader& r);
 // wall_motion key table); none: fixed.
 MotionSpec read_motion(const TableReader& r, bool servo_allowed);
 WallSpec read_wall(const TableReader& r);
-ParticleSourceSpec read_source(const toml::table& t, const std::string& path);
+ParticleSourceSpec read_source(const toml::table& t, const std::string& path, std::uint64_t seed);
 StageSpec read_stage(const TableReader& r, const CaseConfig& c);
 OutputSpec read_output(const TableReader& r);
 

@@ -24,7 +24,7 @@ const KeyTable& wall_keys() {
                                {},
                                {},
                                "required",
-                               "one of: plane, disk, cylinder, box; each takes the keys of its table below"},
+                               "one of: plane, disk, cylinder, sphere, box; each takes the keys of its table below"},
                               {"material",
                                KeyType::string,
                                "",
@@ -89,6 +89,23 @@ const KeyTable& wall_cylinder_keys() {
           {"length", KeyType::number, "m", Range::positive(), {}, "required", "the length along the axis; open ends"},
       },
       "wall"};
+  return t;
+}
+
+const KeyTable& wall_sphere_keys() {
+  static const KeyTable t{"wall_sphere",
+                          "[[wall]] type = \"sphere\"",
+                          {
+                              {"point", KeyType::vec3, "m", {}, {}, "required", "the centre of the sphere"},
+                              {"radius",
+                               KeyType::number,
+                               "m",
+                               Range::positive(),
+                               {},
+                               "required",
+                               "the inner radius: a spherical container, grains must be inside it"},
+                          },
+                          "wall"};
   return t;
 }
 

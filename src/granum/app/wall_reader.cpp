@@ -14,12 +14,13 @@ namespace granum::app::readers {
 
 namespace {
 
-const std::vector<std::string> wall_types{"plane", "disk", "cylinder", "box"};
+const std::vector<std::string> wall_types{"plane", "disk", "cylinder", "sphere", "box"};
 
 const KeyTable& wall_type_keys(const std::string& type) {
   if (type == "plane") return wall_plane_keys();
   if (type == "disk") return wall_disk_keys();
   if (type == "cylinder") return wall_cylinder_keys();
+  if (type == "sphere") return wall_sphere_keys();
   return wall_box_keys();
 }
 
@@ -88,8 +89,8 @@ ServoSpec read_servo(const TableReader& r) {
 }  // namespace
 
 std::vector<const KeyTable*> wall_tables() {
-  return {&wall_keys(),          &wall_plane_keys(), &wall_disk_keys(),
-          &wall_cylinder_keys(), &wall_box_keys(),   &wall_motion_keys()};
+  return {&wall_keys(),        &wall_plane_keys(), &wall_disk_keys(),  &wall_cylinder_keys(),
+          &wall_sphere_keys(), &wall_box_keys(),   &wall_motion_keys()};
 }
 
 // velocity | velocity_table | servo in a wall or a stage's wall entry; none: fixed.
@@ -140,6 +141,9 @@ WallSpec read_wall(const TableReader& all) {
         r.fail("open", fmt::format("unknown face \"{}\"{}; expected faces among: {}", f,
                                    near.empty() ? "" : fmt::format(" (did you mean \"{}\"?)", near), join(box_faces)));
       }
+  } else if (w.type == "sphere") {
+    w.point = r.vec3("point");
+    w.radius = r.number("radius");
   } else {
     w.point = r.vec3("point");
     w.normal = unit_normal(r, w.type == "cylinder" ? "axis" : "normal");
