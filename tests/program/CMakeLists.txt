@@ -42,6 +42,12 @@ add_test(NAME program_restart_bonds
                  ${CMAKE_CURRENT_BINARY_DIR}/restart_bonds_work)
 set_tests_properties(program_restart_bonds PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 600)
 
+# the same with a granule built by the case ([[particles]] granule, not rebuilt on restart), bonded and pressed
+add_test(NAME program_restart_granule
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.sh $<TARGET_FILE:granum> ${CMAKE_CURRENT_SOURCE_DIR}/cases/granule_restart.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/restart_granule_work)
+set_tests_properties(program_restart_granule PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 600)
+
 # the examples run and write their outputs (Chung & Ooi within 1 % of Hertz theory)
 add_test(NAME program_examples
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_examples.sh $<TARGET_FILE:granum> ${PROJECT_SOURCE_DIR}/examples

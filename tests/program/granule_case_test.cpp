@@ -145,6 +145,39 @@ radius = 1e-3
   EXPECT_NE(js.find("\"bond_pairs\""), std::string::npos);
 }
 
+// A size distribution keeps its shape (d_max / d_min) and is scaled to the target solid volume;
+// without `primaries` the count follows from the volume: N E[d^3] = (1 - phi) D^3 within a few grains.
+TEST(GranuleCase, ADistributionIsScaledToThePorosity) {
+  const std::string dist = "diameter_distribution = { kind = \"uniform_number\", d_min = 1.6e-4, d_max = 2.4e-4 }";
+  for (const bool with_count : {true, false}) {
+    SCOPED_TRACE(with_count ? "primaries = 300" : "no primaries");
+    const fs::path dir = work(with_count ? "dist_n" : "dist_v");
+    const std::string src = "granule = { diameter = 2e-3, porosity = 0.45, " +
+                            std::string(with_count ? "primaries = 300, " : "") + dist + " }";
+    const CaseConfig c = parse_case(case_text(src), (dir / "d.toml").string(), {});
+    const BuiltCase b = build_case(c);
+    const auto& p = b.sim->particles();
+    double v = 0, rmin = 1, rmax = 0;
+    for (std::size_t k = 0; k < p.n_owned(); ++k) {
+      v += 4.0 / 3.0 * pi * p.radius[k] * p.radius[k] * p.radius[k];
+      rmin = std::min(rmin, p.radius[k]);
+      rmax = std::max(rmax, p.radius[k]);
+    }
+    EXPECT_NEAR(1 - v / (pi / 6 * D * D * D), phi, 0.01);
+    EXPECT_LE(rmax / rmin, 2.4 / 1.6 * (1 + 1e-12));
+    EXPECT_GT(rmax / rmin, 1.3);  // 300 draws span most of the range
+    if (with_count) {
+      EXPECT_EQ(p.n_owned(), static_cast<std::size_t>(N));
+    } else {
+      // E[d^3] of d uniform in [a, b]: (b^4 - a^4) / (4 (b - a)); the factor is within one grain of 1
+      const double a = 1.6e-4, bb = 2.4e-4, ed3 = (bb * bb * bb * bb - a * a * a * a) / (4 * (bb - a));
+      const double expect = (1 - phi) * D * D * D / ed3;
+      EXPECT_NEAR(static_cast<double>(p.n_owned()), expect, 4 * std::sqrt(expect)) << expect;
+      EXPECT_EQ(b.planned_particles, static_cast<std::int64_t>(p.n_owned()));
+    }
+  }
+}
+
 TEST(GranuleCase, SaveThenFileGivesBitwiseTheSameGrains) {
   const fs::path dir = work("save");
   const CaseConfig a = parse_case(case_text(granule_source("[0, 0, 0]", ", seed = 11, save = \"g.csv\"")),
