@@ -7,6 +7,10 @@ granum_test(program_bond_section unit bond_section_test.cpp)
 target_link_libraries(program_bond_section PRIVATE granum::app)
 target_compile_definitions(program_bond_section PRIVATE GRANUM_PROGRAM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
+# [[particles]] granule = { ... } and [[wall]] type = "sphere": build, run, porosity, save and load
+granum_test(program_granule_case unit granule_case_test.cpp)
+target_link_libraries(program_granule_case PRIVATE granum::app)
+
 granum_test(program_runner unit runner_test.cpp)
 target_link_libraries(program_runner PRIVATE granum::app)
 target_compile_definitions(program_runner PRIVATE GRANUM_PROGRAM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
@@ -37,6 +41,12 @@ add_test(NAME program_restart_bonds
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.sh $<TARGET_FILE:granum> ${CMAKE_CURRENT_SOURCE_DIR}/cases/bonds_restart.toml
                  ${CMAKE_CURRENT_BINARY_DIR}/restart_bonds_work)
 set_tests_properties(program_restart_bonds PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 600)
+
+# the same with a granule built by the case ([[particles]] granule, not rebuilt on restart), bonded and pressed
+add_test(NAME program_restart_granule
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.sh $<TARGET_FILE:granum> ${CMAKE_CURRENT_SOURCE_DIR}/cases/granule_restart.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/restart_granule_work)
+set_tests_properties(program_restart_granule PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 600)
 
 # the examples run and write their outputs (Chung & Ooi within 1 % of Hertz theory)
 add_test(NAME program_examples
