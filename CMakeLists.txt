@@ -31,6 +31,7 @@ add_library(granum_core
   src/granum/sim/simulation.cpp
   src/granum/sim/contact_forces.cpp
   src/granum/sim/bond_forces.cpp
+  src/granum/sim/critical_step.cpp
   src/granum/generate/size_distribution.cpp
   src/granum/generate/insertion.cpp
   src/granum/generate/pour.cpp

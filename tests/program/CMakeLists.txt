@@ -103,3 +103,8 @@ add_test(NAME program_crush
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/crush_test.sh $<TARGET_FILE:granum> ${CMAKE_CURRENT_SOURCE_DIR}/cases
                  ${CMAKE_CURRENT_BINARY_DIR}/crush_work)
 set_tests_properties(program_crush PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 120)
+# a bonded crush above the bonded critical step: warning, blow-up report, crush.csv kept
+add_test(NAME program_crush_blowup
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/crush_blowup_test.sh $<TARGET_FILE:granum>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/cases ${CMAKE_CURRENT_BINARY_DIR}/crush_blowup_work)
+set_tests_properties(program_crush_blowup PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 120)

@@ -101,6 +101,16 @@ std::string explain_blow_up(const std::string& engine_message, const CaseConfig&
                                 "{:.2g} of the per-step limit {:g} R_min; lower dt (simulation.dt or "
                                 "dt_rayleigh_fraction)",
                                 ratio, travel, sim.config().max_step_travel)});
+  // bonds add springs the Rayleigh step does not know (sim/critical_step.cpp)
+  if (sim.bonds().size() > 0) {
+    const sim::CriticalStep cs = sim.rows_critical_step();
+    if (std::isfinite(cs.dt) && cs.dt > 0)
+      causes.push_back(
+          {dt / cs.dt, fmt::format("bonded time step: dt = {:.3g} of the packing's critical step {:.3g} s at the "
+                                   "blow-up (grain {}: {} contacts and bonds); lower dt (simulation.dt or "
+                                   "dt_rayleigh_fraction)",
+                                   dt / cs.dt, cs.dt, cs.id, cs.springs)});
+  }
   std::stable_sort(causes.begin(), causes.end(), [](const Cause& a, const Cause& b) { return a.score > b.score; });
   msg += "\n  likely causes, from the evidence (score: 1 is the limit of each):";
   int shown = 0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include <fmt/format.h>
@@ -272,6 +273,11 @@ const generate::Granule& granule_of(const CaseConfig& c, std::size_t k, GranuleC
   const ParticleSourceSpec& s = c.sources[k];
   generate::GranuleSpec spec = s.granule;
   if (!s.dist.kind.empty()) spec.sizes = make_distribution(s.dist);
+  // a large build takes minutes: its progress goes to stderr, as the stages' does
+  if (cache.log)
+    spec.log = [where = s.where](const std::string& line) {
+      std::fprintf(stderr, "[granule %s] %s\n", where.c_str(), line.c_str());
+    };
   generate::Granule g;
   try {
     g = generate::build_granule(spec);
@@ -390,6 +396,7 @@ BuiltCase build_case(const CaseConfig& c, const BuildOptions& opt) {
   b.dt_rayleigh = std::numeric_limits<real_t>::max();
   real_t dt_bond = std::numeric_limits<real_t>::max();  // [bonds] (bond_section.hpp)
   b.granules.build = opt.granules;
+  b.granules.log = opt.granule_log;
   for (std::size_t k = 0; k < c.sources.size(); ++k) {
     const ParticleSourceSpec& s = c.sources[k];
     // requests that cannot be placed are refused before any work (initial_overlaps.hpp)

@@ -21,6 +21,7 @@ namespace granum::app {
 // ("granule", "warning") that the runner has not yet recorded in events.csv.
 struct GranuleCache {
   bool build = true;  // false (granum check): granule sources are neither built nor inserted
+  bool log = false;   // each build's progress on stderr (granum run without -q)
   std::map<std::size_t, generate::Granule> built;
   std::vector<std::pair<std::string, std::string>> events;
 };
@@ -37,8 +38,9 @@ struct BuiltCase {
 };
 
 struct BuildOptions {
-  bool particles = true;  // false for a restart: the checkpoint brings the grains
-  bool granules = true;   // false (granum check): granule sources are not built (their size is estimated)
+  bool particles = true;     // false for a restart: the checkpoint brings the grains
+  bool granules = true;      // false (granum check): granule sources are not built (their size is estimated)
+  bool granule_log = false;  // granule builds print their progress on stderr
 };
 
 BuiltCase build_case(const CaseConfig& c, const BuildOptions& opt = {});

@@ -180,7 +180,9 @@ int cmd_run(const RunArgs& a) {
   return guarded([&] {
     const CaseConfig c = load(a);
     set_threads(c.simulation.threads);
-    BuiltCase b = build_case(c);
+    BuildOptions bo;
+    bo.granule_log = !a.quiet;
+    BuiltCase b = build_case(c, bo);
     const fs::path out = out_dir(a, c);
     remove_stale_temporaries(out);  // a killed run's NAME.tmpPID files
     RunOptions o;

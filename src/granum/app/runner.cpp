@@ -209,6 +209,23 @@ void Runner::warn(const std::string& message) {
   std::fprintf(stderr, "granum: warning: %s\n", message.c_str());
 }
 
+// Bonds add springs that the Rayleigh step does not know: the time step against the packing's
+// critical step (sim/critical_step.cpp), in events.csv, and a warning above it. The estimate is
+// conservative (a 2,000-primary granule ran at 1.9 times it and blew up at 2.45 times it), so the
+// warning is at 1, not at PFC's safety factor of 0.8.
+void Runner::check_bonded_step(sim::Simulation& sim) {
+  const sim::CriticalStep cs = sim.critical_step();
+  if (!std::isfinite(cs.dt)) return;
+  const real_t ratio = sim.dt() / cs.dt;
+  const std::string what = fmt::format(
+      "dt = {:.4g} s is {:.3g} of the bonded packing's critical step {:.4g} s (grain {}: {} contacts and bonds, "
+      "{}; {:.3g} per grain on average)",
+      sim.dt(), ratio, cs.dt, cs.id, cs.springs, cs.rotational ? "its rotation" : "its translation", cs.mean_springs);
+  event("time step", what);
+  if (ratio > 1)
+    warn(what + "; above it bonded grains may blow up: expected a smaller simulation.dt or dt_rayleigh_fraction");
+}
+
 // The granule builds' reports (case_builder.hpp, GranuleCache): events.csv and stderr.
 void Runner::record_granule_events() {
   for (const auto& [kind, message] : b_.granules.events) {
@@ -237,7 +254,10 @@ void Runner::begin_stage() {
   const std::int64_t added = insert_sources(c_, sim, s.name, b_.granules);
   record_granule_events();
   const std::int64_t bonded = create_stage_bonds(c_.bonds, sim, s.name);  // after the stage's grains
-  if (bonded >= 0) event("bonds", fmt::format("created {} parallel bonds", bonded));
+  if (bonded >= 0) {
+    event("bonds", fmt::format("created {} parallel bonds", bonded));
+    check_bonded_step(sim);
+  }
   if (st_.stage == 0) start_pours("");  // pours without a stage begin with the first
   start_pours(s.name);
   for (const auto& m : s.walls)
@@ -642,6 +662,12 @@ RunOutcome Runner::run() {
     progress_.clear();
     const std::string why = explain_blow_up(e.what(), c_, sim, st_);  // ranked causes (blowup_report.hpp)
     event("blow_up", why);
+    // nothing is lost: the lab tests' files hold their rows up to the blow-up
+    try {
+      finish_labs();
+    } catch (const std::exception& f) {
+      event("warning", fmt::format("the lab test outputs could not be completed after the blow-up: {}", f.what()));
+    }
     series_.flush();
     events_.flush();
     write_run_json("blow_up", why);

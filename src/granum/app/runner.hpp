@@ -92,6 +92,7 @@ class Runner {
   void periodic_checkpoint();
   void event(const std::string& kind, const std::string& message);
   void warn(const std::string& message);
+  void check_bonded_step(sim::Simulation& sim);
   void record_granule_events();
   void write_run_json(const std::string& status, const std::string& message = {});
   void write_final_particles();

@@ -72,6 +72,8 @@ void prepare_pair(const ContactLawConfig& cfg, state::PairParams& p);
 
 template <class Normal, class Tangential, class Rolling>
 struct Law {
+  using normal_model = Normal;
+  using tangential_model = Tangential;
   // Force and torques on a touching pair (g.delta > 0); h is updated. No exception, no allocation.
   GRANUM_INLINE static ContactForce evaluate(const ContactGeometry& g, const state::PairParams& p, ContactHistory& h,
                                              real_t dt) {

@@ -297,16 +297,31 @@ Granule build_granule(const GranuleSpec& spec) {
     // translational only: without friction a spin is never damped, and it moves no grain
     return ov < bound && s.kinetic_energy() < spec.ke_tolerance * e_ref * static_cast<real_t>(n);
   };
+  // A relaxing packing sheds a good part of its overlap each time a disturbance crosses it; one
+  // that has shed less than 5 % over the last crossing, after two, is stuck: jammed. Waiting the
+  // full patience on every jam cost most of a large build's steps.
+  const std::int64_t crossing = std::max<std::int64_t>(chunk, patience / 10 / chunk * chunk);
+  // Without friction a jam is final (the target is unreachable), so there the full patience is given.
+  auto stalled = [&](std::int64_t used, std::vector<real_t>& at_crossing, real_t now) {
+    if (mu == 0 || used % crossing != 0) return false;
+    at_crossing.push_back(now);
+    const std::size_t k = at_crossing.size();
+    return k >= 3 && now > 0.95 * at_crossing[k - 2];
+  };
   real_t scale = s0, ov = 0;
+  std::vector<real_t> trail;
   for (;;) {
-    bool ok = false;
+    bool ok = false, stuck = false;
+    trail.clear();
     if (scale < 1) {  // 3. one growth increment
       const real_t next = std::min<real_t>(1, scale * (1 + spec.growth_step));
       Build::set_radii(s, final_r, next, spec.material.density);
-      for (std::int64_t used = 0; used < patience && !ok; used += chunk) {
+      for (std::int64_t used = 0; used < patience && !ok && !stuck;) {
         b.run(s, chunk);
+        used += chunk;
         ov = overlap_stats(s).mean;
         ok = ov < spec.growth_overlap;
+        stuck = !ok && stalled(used, trail, ov);
       }
       if (spec.log)
         spec.log(fmt::format("grow s {:.4f} mean overlap {:.3g} mu {:g} steps {} ({})", next, ov, mu, b.steps,
@@ -316,9 +331,12 @@ Granule build_granule(const GranuleSpec& spec) {
         continue;
       }
     } else {  // 5. the final relaxation
-      for (std::int64_t used = 0; used < 10 * patience && !ok; used += chunk) {
+      for (std::int64_t used = 0; used < 10 * patience && !ok && !stuck;) {
         b.run(s, chunk);
+        used += chunk;
         ok = settled(ov);
+        // the kinetic energy may take long to fade; a mean overlap that no longer falls is a jam
+        stuck = !ok && ov >= bound && stalled(used, trail, ov);
       }
       if (spec.log)
         spec.log(fmt::format("final relaxation: mean overlap {:.3g} E_kin {:.3g} J mu {:g} steps {} ({})", ov,

@@ -36,6 +36,17 @@ struct Diagnostics {
   real_t max_overlap_ratio = 0;  // max delta / min(R_i, R_j) over contacts, last step
 };
 
+// The critical step of a packing (Simulation::critical_step): dt_crit [s] (+inf: nothing touches),
+// the grain that sets it, its spring count (contacts + bonds), whether its rotation sets it, and
+// the mean spring count per grain.
+struct CriticalStep {
+  real_t dt = 0;
+  ident_t id = -1;
+  int springs = 0;
+  bool rotational = false;
+  real_t mean_springs = 0;
+};
+
 class Simulation {
  public:
   Simulation(state::MaterialTable materials, SimulationConfig cfg);
@@ -89,6 +100,12 @@ class Simulation {
 
   // Rayleigh step of the current grains [s] (0 when there are none).
   real_t rayleigh_step() const;
+  // Critical step of the current packing from every touching contact and intact bond in parallel
+  // (sim/critical_step.cpp): the bound that counts bonds and coordination. critical_step()
+  // evaluates the forces first when they are stale (as the next step would); rows_critical_step()
+  // reads the rows of the last evaluation as they are (a blow-up report).
+  CriticalStep critical_step();
+  CriticalStep rows_critical_step() const;
 
   const PairContacts& pair_contacts() const { return pc_; }
   PairContacts& pair_contacts() { return pc_; }
