@@ -6,12 +6,15 @@
 //     v_t' = v_t - mu (1 + e) v_n, omega' = (5/2) mu (1 + e) v_n / R within 0.5 %, and e itself;
 //   - a sphere sliding on a plane ends rolling at 5/7 of its speed, omega R = v, within 0.5 %;
 //   - the sweep results do not move with the time step (the stick-to-slip transition is
-//     continuous: halving dt changes the contact point's tangential restitution by < 0.3 %).
+//     continuous: halving dt changes the contact point's tangential restitution by < 0.3 %);
+//   - stick to slip under a constant normal load: the force reaches mu N without a jump and stays
+//     there while sliding (spring and dashpot together, no share dropped after the onset).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 
+#include "granum/contact/contact_law.hpp"
 #include "granum/integrate/time_step.hpp"
 #include "impact_harness.hpp"
 
@@ -149,6 +152,57 @@ TEST(ObliqueImpact, SpinSweepDoesNotMoveWithTimeStep) {
     if (!incremental(model)) continue;  // total forms: printed
     EXPECT_LT(worst, 3e-3) << contact::to_string(model);
   }
+}
+
+// A contact held at a fixed overlap (constant N) and sheared at a tangential speed growing
+// linearly from 0, so that the spring's and the dashpot's shares both grow smoothly. Coulomb: once
+// |F_t| reaches mu N it must stay at mu N while the speed keeps growing, and no step may change
+// |F_t| by more than the stick phase's own steps (a reset that drops the dashpot's share after
+// the onset shows as a fall below mu N, as in the 87 N -> 7 N).
+template <class L>
+void shear_ramp(const char* name) {
+  const Body b = al_alloy;
+  state::MaterialTable mt;
+  mt.add(test::material(b.E, b.nu, b.rho, 0.5, 0.3));
+  mt.add(test::rigid(0.5, 0.3));
+  state::PairParams p = mt.mix(0, 1);
+  p.gamma = 0.1;
+  const real_t m = b.rho * 4.0 / 3.0 * pi * b.R * b.R * b.R, inv_i = 1.0 / (0.4 * m * b.R * b.R);
+  const real_t delta = 2e-5, dt = 1e-7, accel = 500;  // [m], [s], [m/s^2]
+  contact::ContactHistory h;
+  real_t f_prev = 0, max_stick_step = 0, cap = 0, worst_below = 0, worst_step = 0;
+  bool sliding = false;
+  for (int k = 1; k <= 4000; ++k) {
+    const Vec3 v{accel * k * dt, 0, 0};
+    const auto g = contact::wall_geometry({0, 0, 1}, delta, b.R, m, inv_i, v, {}, {});
+    const contact::ContactForce f = L::evaluate(g, p, h, dt);
+    const real_t ft = std::hypot(f.f.x, f.f.y);
+    cap = p.mu * f.f.z;
+    const real_t step = std::fabs(ft - f_prev);
+    if (!sliding && ft >= cap * (1 - 1e-12)) sliding = true;
+    if (!sliding)
+      max_stick_step = std::max(max_stick_step, step);
+    else {
+      worst_below = std::max(worst_below, 1 - ft / cap);
+      worst_step = std::max(worst_step, step);
+    }
+    f_prev = ft;
+  }
+  std::printf(
+      "[oblique] %-16s shear ramp: mu N = %.1f N, largest stick step %.2f N, after the onset: largest step "
+      "%.3g N, largest shortfall below mu N %.2e\n",
+      name, cap, max_stick_step, worst_step, worst_below);
+  EXPECT_TRUE(sliding) << name;
+  EXPECT_LE(worst_below, 1e-9) << name;
+  EXPECT_LE(worst_step, max_stick_step) << name;
+}
+
+TEST(ObliqueImpact, StickToSlipForceIsContinuous) {
+  using namespace contact;
+  shear_ramp<Law<Hertz, LinearTangential, NoRolling>>("linear");
+  shear_ramp<Law<Hertz, MindlinTangential, NoRolling>>("mindlin");
+  shear_ramp<Law<Hertz, MindlinRescaleTangential, NoRolling>>("mindlin_rescale");
+  shear_ramp<Law<Hertz, ThorntonYinTangential, NoRolling>>("thornton_yin");
 }
 
 }  // namespace
