@@ -206,6 +206,19 @@ TEST(ChungOoi, Test5ConstantNormalSpeedOnPlane) {
       report("5", mat.name, model, ref, y, error(y, ref));
     }
   }
+  // Test 4's published spin (alumina, mu4 = 0.092, R4 = 2.5 mm, |v| = 3.9 m/s) in Test 5's
+  // variables, x = tan(theta) / mu4 and y = R4 omega' / (mu4 v_n), next to Test 5's steel curve
+  // interpolated at that x: the two published curves disagree in the microslip range.
+  const Ref w4 = load_ref("chung_ooi_test4.csv", "omega_alumina"), steel = load_ref("chung_ooi_test5.csv", "steel");
+  for (std::size_t i = 0; i < w4.x.size(); ++i) {
+    const real_t th = w4.x[i] * pi / 180, x = std::tan(th) / 0.092, y = 0.0025 * w4.y[i] / (0.092 * 3.9 * std::cos(th));
+    std::size_t k = 1;
+    while (k + 1 < steel.x.size() && steel.x[k] < x) ++k;
+    const real_t f = (x - steel.x[k - 1]) / (steel.x[k] - steel.x[k - 1]);
+    const real_t y5 = x > steel.x.back() ? steel.y.back() : steel.y[k - 1] + f * (steel.y[k] - steel.y[k - 1]);
+    std::printf("[chung-ooi 5] Test 4 in Test 5's variables: x %6.3f  Test 4 (alumina) %+7.3f  Test 5 (steel) %+7.3f\n",
+                x, y, y5);
+  }
 }
 
 // ---- Test 6 ---------------------------------------------------------------------------------
