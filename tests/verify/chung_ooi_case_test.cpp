@@ -138,7 +138,7 @@ TEST(ChungOoi, Test4ObliqueImpactOnPlane) {
     const bool alumina = std::string(mat.name) == "alumina";
     const Ref w_ref = alumina ? load_ref("chung_ooi_test4.csv", "omega_alumina") : Ref{};
     for (TangentialKind model : kModels) {
-      std::vector<real_t> et, w;
+      std::vector<real_t> et;
       real_t worst_slide = 0;
       for (std::size_t i = 0; i < et_ref.x.size(); ++i) {
         const real_t th = et_ref.x[i] * pi / 180, vt = V * std::sin(th), vn = V * std::cos(th);
@@ -147,7 +147,6 @@ TEST(ChungOoi, Test4ObliqueImpactOnPlane) {
         c.sources.at(0).velocity = {vt, 0, -vn};
         const Outcome o = run(c, model);
         et.push_back(o.a.v.x / vt);
-        w.push_back(-o.a.w.y);  // the paper's sign
         if (model == kRecommended) {
           EXPECT_NEAR(o.a.v.z / vn, e, 0.005 * e) << mat.name << " theta " << et_ref.x[i];
         }
@@ -164,8 +163,14 @@ TEST(ChungOoi, Test4ObliqueImpactOnPlane) {
         EXPECT_LE(ee.mean, 0.05) << mat.name;
         EXPECT_LE(worst_slide, 0.005) << mat.name;
       }
-      if (alumina) {
-        std::vector<real_t> ws(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(w_ref.x.size()));
+      if (alumina) {  // the spin at the angles of its own published curve
+        std::vector<real_t> ws;
+        for (real_t deg : w_ref.x) {
+          const real_t th = deg * pi / 180;
+          app::CaseConfig c = base;
+          c.sources.at(0).velocity = {V * std::sin(th), 0, -V * std::cos(th)};
+          ws.push_back(-run(c, model).a.w.y);  // the paper's sign
+        }
         const Err ew = error(ws, w_ref);
         report("4", "omega'", model, w_ref, ws, ew);
         if (model == kRecommended) {
