@@ -23,6 +23,7 @@ generate::Granule sample() {
   g.porosity = 0.40000000000000013;
   g.coordination = 1.0 / 3.0;
   g.bond_pairs = 77;
+  g.max_overlap = 1.2345678901234567e-3;
   for (int k = 0; k < 50; ++k) {
     // values with full 17-digit mantissas
     const real_t a = std::sin(1.0 + k) * 9.7e-4, b = std::cos(2.0 + 3 * k) * 9.1e-4, c = std::sin(0.3 * k) * 8.9e-4;
@@ -57,6 +58,7 @@ TEST(GranuleFile, RoundTripIsExact) {
   EXPECT_EQ(f.count, 50);
   EXPECT_EQ(f.coordination, g.coordination);
   EXPECT_EQ(f.bond_pairs, 77);
+  EXPECT_EQ(f.max_overlap, g.max_overlap);
   ASSERT_EQ(f.primaries.size(), 50u);
   for (std::size_t k = 0; k < 50; ++k) {
     EXPECT_EQ(f.primaries[k].init.id, g.id[k]);
@@ -86,14 +88,14 @@ TEST(GranuleFile, MissingTruncatedAndForeignFilesAreNamed) {
 
   const fs::path half = tmp("half.csv");  // cut inside the last row
   std::ofstream(half) << text.substr(0, text.size() - 7);
-  EXPECT_NE(message(half).find("half.csv:60: the last line has no end of line"), std::string::npos) << message(half);
+  EXPECT_NE(message(half).find("half.csv:61: the last line has no end of line"), std::string::npos) << message(half);
 
   const fs::path rows = tmp("rows.csv");  // cut after row 40
   std::string cut = text;
   std::size_t at = 0;
-  for (int k = 0; k < 10 + 40; ++k) at = cut.find('\n', at) + 1;
+  for (int k = 0; k < 11 + 40; ++k) at = cut.find('\n', at) + 1;  // 10 header lines, the column names
   std::ofstream(rows) << cut.substr(0, at);
-  EXPECT_NE(message(rows).find("rows.csv:50: 40 primaries, the header's count is 50"), std::string::npos)
+  EXPECT_NE(message(rows).find("rows.csv:51: 40 primaries, the header's count is 50"), std::string::npos)
       << message(rows);
 
   const fs::path foreign = tmp("foreign.csv");  // plain particle CSV, not a granule

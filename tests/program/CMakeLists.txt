@@ -103,3 +103,10 @@ add_test(NAME program_crush
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/crush_test.sh $<TARGET_FILE:granum> ${CMAKE_CURRENT_SOURCE_DIR}/cases
                  ${CMAKE_CURRENT_BINARY_DIR}/crush_work)
 set_tests_properties(program_crush PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 120)
+# granule files through run and check: a tiny granule built, saved, reloaded with the file's
+# overlap tolerance and bonded alike; bad granule files and plates inside the granule; check's
+# run-time estimate of a [crush] within a factor 3 of the measured run (issue 9)
+add_test(NAME program_granule_input
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/granule_input_test.sh $<TARGET_FILE:granum> ${CMAKE_CURRENT_SOURCE_DIR}/cases
+                 ${CMAKE_CURRENT_BINARY_DIR}/granule_input_work)
+set_tests_properties(program_granule_input PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 180)

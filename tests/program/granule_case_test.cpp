@@ -2,7 +2,8 @@
 // built when the case is built (generate::build_granule), runs, and its realised porosity,
 // recomputed here from particles_final.csv against the sphere volume pi D^3 / 6, is the target;
 // `save` then `file =` gives bitwise the same grains; a target the builder cannot reach is an
-// error at the porosity key (FILE:LINE:COL).
+// error at the porosity key (FILE:LINE:COL); a saved granule reloads with the overlap tolerance its
+// file records.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -200,6 +201,41 @@ TEST(GranuleCase, SaveThenFileGivesBitwiseTheSameGrains) {
     EXPECT_EQ(pa.x[k].z, pb.x[k].z);
     EXPECT_EQ(pa.material[k], pb.material[k]);
   }
+}
+
+// A saved granule loaded without overlap_tolerance: the default follows the file's recorded
+// max_overlap (1.5 x), 0.01 for a file that records none, the key's 1e-6 for a plain CSV; the
+// primaries' relaxed overlaps exceed 1e-6, so the plain default would refuse the granule.
+TEST(GranuleCase, ASavedGranuleReloadsWithTheToleranceItsFileRecords) {
+  const fs::path dir = work("tolerance");
+  const CaseConfig a = parse_case(case_text(granule_source("[0, 0, 0]", ", seed = 11, save = \"g.csv\"")),
+                                  (dir / "a.toml").string(), {});
+  const BuiltCase ba = build_case(a);
+  const io::GranuleFile f = io::read_granule(dir / "g.csv");
+  const generate::Granule& g = ba.granules.built.at(0);
+  ASSERT_EQ(f.max_overlap, g.max_overlap);  // recorded exactly (shortest round-trip text)
+  ASSERT_GT(f.max_overlap, 1e-6);           // else the test would not need the rule
+  const CaseConfig b = parse_case(case_text("file = \"g.csv\"", "", false), (dir / "b.toml").string(), {});
+  EXPECT_EQ(overlap_tolerance_of(b.sources[0]), 1.5 * f.max_overlap);
+  EXPECT_EQ(build_case(b).sim->particles().n_owned(), static_cast<std::size_t>(N));
+  // given: as given, also for a granule file, and a value below the overlaps is refused
+  const CaseConfig tight =
+      parse_case(case_text("file = \"g.csv\"\noverlap_tolerance = 1e-6", "", false), (dir / "t.toml").string(), {});
+  EXPECT_EQ(overlap_tolerance_of(tight.sources[0]), 1e-6);
+  EXPECT_THROW(build_case(tight), InputError);
+  // a granule file without the max_overlap line (written before it was recorded): 0.01
+  std::string text = read(dir / "g.csv");
+  const auto at = text.find("# max_overlap = ");
+  ASSERT_NE(at, std::string::npos);
+  text.erase(at, text.find('\n', at) + 1 - at);
+  std::ofstream(dir / "old.csv") << text;
+  const CaseConfig old = parse_case(case_text("file = \"old.csv\"", "", false), (dir / "o.toml").string(), {});
+  EXPECT_EQ(overlap_tolerance_of(old.sources[0]), 0.01);
+  EXPECT_EQ(build_case(old).sim->particles().n_owned(), static_cast<std::size_t>(N));
+  // a plain particle CSV: the key's default
+  std::ofstream(dir / "plain.csv") << "id,radius,material,x,y,z\n0,1e-4,glass,0,0,0\n";
+  const CaseConfig plain = parse_case(case_text("file = \"plain.csv\"", "", false), (dir / "p.toml").string(), {});
+  EXPECT_EQ(overlap_tolerance_of(plain.sources[0]), 1e-6);
 }
 
 TEST(GranuleCase, AnUnreachablePorosityIsAnErrorAtItsKey) {

@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "granum/app/case_builder.hpp"
+
 namespace granum::app {
 
 namespace {
@@ -78,7 +80,7 @@ std::string explain_blow_up(const std::string& engine_message, const CaseConfig&
     for (const auto& s : c.sources)
       if ((s.kind == SourceKind::file || s.kind == SourceKind::dump) &&
           (s.stage == c.stages[st.stage].name || (st.stage == 0 && s.stage.empty())))
-        tol = std::max<double>(tol, s.overlap_tolerance);
+        tol = std::max<double>(tol, overlap_tolerance_of(s));
   if (tol > 0) {
     const double steps = (sim.time() - st.stage_t0) / dt;
     if (steps < 500)

@@ -1,7 +1,9 @@
 #include "granum/app/case_builder.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <fstream>
 #include <limits>
 
 #include <fmt/format.h>
@@ -15,6 +17,7 @@
 #include "granum/integrate/time_step.hpp"
 #include "granum/io/granule_file.hpp"
 #include "granum/io/particle_io.hpp"
+#include "granum/protocol/lab_test.hpp"
 
 namespace granum::app {
 
@@ -76,10 +79,45 @@ Domain check_box(const CaseConfig& c) {
   return d;
 }
 
+// A `file = ...` that is plainly another format, said as such rather than as a bad CSV header:
+// binary bytes (a control character other than tab, CR, LF in the first 4 KiB: a checkpoint, an
+// image, a compressed file) or a LIGGGHTS/LAMMPS dump. Empty when it may be granum's CSV.
+std::string foreign_format(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  char buf[4096];
+  in.read(buf, sizeof buf);
+  const std::streamsize n = in.gcount();
+  int line = 1;
+  for (std::streamsize k = 0; k < n; ++k) {
+    const auto b = static_cast<unsigned char>(buf[k]);
+    if (b == '\n') ++line;
+    if ((b < 0x20 && b != '\t' && b != '\n' && b != '\r') || b == 0x7f)
+      return fmt::format(
+          "{}:{}: byte {} is 0x{:02x}: a binary file, not a text file; expected granum's particle CSV "
+          "(id,radius,material,x,y,z,...) or a granule file (first line '# granum granule 1')",
+          path, line, k + 1, b);
+  }
+  if (std::string(buf, static_cast<std::size_t>(n)).rfind("ITEM: TIMESTEP", 0) == 0)
+    return fmt::format(
+        "{}:1: a LIGGGHTS/LAMMPS dump, not granum's particle CSV; load it with dump = \"{}\" and "
+        "types = [...] (docs/case-file.md)",
+        path, path);
+  return {};
+}
+
 std::vector<io::ImportedParticle> import(const CaseConfig& c, const ParticleSourceSpec& s) {
+  if (s.kind == SourceKind::file)
+    if (const std::string why = foreign_format(s.path); !why.empty())
+      throw InputError(fmt::format("{}\n  (imported by the [[particles]] block at {})", why, s.where));
   std::vector<io::ImportedParticle> ps;
   try {
-    ps = s.kind == SourceKind::file ? io::read_particles_csv(s.path) : io::read_liggghts_dump(s.path);
+    // a granule file is read with its header: its version, count and last line are checked
+    // (a truncated or edited granule is an error, not fewer primaries)
+    if (s.kind == SourceKind::file && is_granule_file(s.path))
+      ps = io::read_granule(s.path).primaries;
+    else
+      ps = s.kind == SourceKind::file ? io::read_particles_csv(s.path) : io::read_liggghts_dump(s.path);
   } catch (const InputError& e) {
     throw InputError(fmt::format("{}\n  (imported by the [[particles]] block at {})", e.what(), s.where));
   } catch (const std::exception& e) {
@@ -108,16 +146,44 @@ std::vector<io::ImportedParticle> import(const CaseConfig& c, const ParticleSour
       throw InputError(fmt::format("{}:{}: grain of rigid material '{}'; a rigid material is for walls only", s.path,
                                    p.line, c.materials[static_cast<std::size_t>(p.init.material)].m.name));
   }
-  const std::string rep = io::check_imported(ps, check_box(c), s.overlap_tolerance);
+  const real_t tol = overlap_tolerance_of(s);
+  const bool granule_default = !s.overlap_tolerance_given && tol != s.overlap_tolerance;
+  const std::string rep = io::check_imported(ps, check_box(c), tol);
   if (!rep.empty())
     throw InputError(fmt::format(
-        "{}: the particles imported from '{}' are not a valid start:\n{}(overlap_tolerance = {:g}; fix the file, or "
+        "{}: the particles imported from '{}' are not a valid start:\n{}(overlap_tolerance = {:g}{}; fix the file, or "
         "use a random insertion and let the grains settle)",
-        s.where, s.path, rep, s.overlap_tolerance));
+        s.where, s.path, rep, tol,
+        granule_default ? ", the default of a granule file: 1.5 x its recorded max_overlap, or 0.01 without one" : ""));
   return ps;
 }
 
 }  // namespace
+
+bool is_granule_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  return in && std::getline(in, line) && line.rfind("# granum granule", 0) == 0;
+}
+
+real_t overlap_tolerance_of(const ParticleSourceSpec& s) {
+  if (s.kind != SourceKind::file || s.overlap_tolerance_given || !is_granule_file(s.path)) return s.overlap_tolerance;
+  // the header only: '# max_overlap = V' among the leading comment lines (a malformed value is
+  // reported by io::read_granule when the file is imported)
+  std::ifstream in(s.path, std::ios::binary);
+  std::string line;
+  while (std::getline(in, line) && !line.empty() && line[0] == '#') {
+    const auto eq = line.find('=');
+    if (eq == std::string::npos || line.find("max_overlap") == std::string::npos) continue;
+    std::string v = line.substr(eq + 1);
+    v.erase(0, v.find_first_not_of(" \t"));
+    while (!v.empty() && (v.back() == ' ' || v.back() == '\r')) v.pop_back();
+    double m = -1;
+    const auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), m);
+    if (ec == std::errc() && p == v.data() + v.size() && m >= 0) return std::max(1e-6, 1.5 * m);
+  }
+  return 10 * generate::GranuleSpec{}.overlap_bound;  // 0.01: the rule of a granule built in the case
+}
 
 // Allowed depth of a grain in a wall, as a fraction of its radius. Generated grains (lattice,
 // random) get 1e-9 R (rounding); imported grains the source's overlap_tolerance, since a settled
@@ -126,7 +192,7 @@ real_t wall_tolerance(const ParticleSourceSpec& s) {
   // a granule's primaries rest on its container with the overlaps the builder relaxed
   if (s.kind == SourceKind::granule) return 10 * s.granule.overlap_bound;
   const bool imported = s.kind == SourceKind::file || s.kind == SourceKind::dump;
-  return imported ? std::max<real_t>(1e-9, s.overlap_tolerance) : 1e-9;
+  return imported ? std::max<real_t>(1e-9, overlap_tolerance_of(s)) : 1e-9;
 }
 
 // Grains that lie in a wall leave the wall no room: an error naming both.
@@ -200,9 +266,10 @@ std::vector<int> wall_spec_of(const CaseConfig& c, const sim::Simulation& sim) {
 real_t mean_cube(real_t a, real_t b) { return b > a ? (b * b * b * b - a * a * a * a) / (4 * (b - a)) : a * a * a; }
 
 real_t granule_r_min(const CaseConfig& c, std::size_t k, GranuleCache& cache);  // below
+void check_granule_walls(const CaseConfig& c, const ParticleSourceSpec& s);     // below
 
-// Rayleigh step of the smallest grain of a source [s].
-real_t source_rayleigh(const CaseConfig& c, std::size_t k, GranuleCache& cache) {
+// Rayleigh step of the smallest grain of a source [s]; `imported` the grains of a file or dump.
+real_t source_rayleigh(const CaseConfig& c, std::size_t k, GranuleCache& cache, std::int64_t& imported) {
   const ParticleSourceSpec& s = c.sources[k];
   auto step = [&](real_t r, int m) {
     const state::Material& mm = c.materials[static_cast<std::size_t>(m)].m;
@@ -212,7 +279,9 @@ real_t source_rayleigh(const CaseConfig& c, std::size_t k, GranuleCache& cache) 
     return step(s.r_min, material_index(c, s.material));
   if (s.kind == SourceKind::granule) return step(granule_r_min(c, k, cache), material_index(c, s.material));
   real_t best = std::numeric_limits<real_t>::max();
-  for (const auto& p : import(c, s)) best = std::min(best, step(p.init.radius, p.init.material));
+  const auto ps = import(c, s);
+  imported = static_cast<std::int64_t>(ps.size());
+  for (const auto& p : ps) best = std::min(best, step(p.init.radius, p.init.material));
   return best;
 }
 
@@ -240,20 +309,52 @@ void add_walls(const CaseConfig& c, BuiltCase& b) {
   throw InputError(fmt::format("{}: {}.{}", at, s.granule_path, msg));
 }
 
-// Smallest primary radius of a granule source: the built granule's, or (not built: granum check)
-// the radius the builder's step 1 gives, D ((1 - phi)/N)^(1/3) / 2 for equal primaries, and the
-// distribution's d_min scaled by (V_solid / (N E[V]))^(1/3) for a distribution [m].
-real_t granule_r_min(const CaseConfig& c, std::size_t k, GranuleCache& cache) {
-  const ParticleSourceSpec& s = c.sources[k];
+}  // namespace
+
+real_t planned_granule_r_min(const ParticleSourceSpec& s) {
   const generate::GranuleSpec& g = s.granule;
-  if (cache.build) {
-    const auto& r = granule_of(c, k, cache).radius;
-    return *std::min_element(r.begin(), r.end());
-  }
   if (s.dist.kind.empty()) return 0.5 * g.diameter * std::cbrt((1 - g.porosity) / static_cast<real_t>(g.count));
   if (g.count == 0) return 0.5 * s.dist.d_min;
   const real_t v_solid = (1 - g.porosity) * g.diameter * g.diameter * g.diameter;  // x pi/6
   return 0.5 * s.dist.d_min * std::cbrt(v_solid / (static_cast<real_t>(g.count) * make_distribution(s.dist).mean_d3()));
+}
+
+namespace {
+
+// Smallest primary radius of a granule source: the built granule's, or (not built: granum check)
+// planned_granule_r_min [m].
+real_t granule_r_min(const CaseConfig& c, std::size_t k, GranuleCache& cache) {
+  if (cache.build) {
+    const auto& r = granule_of(c, k, cache).radius;
+    return *std::min_element(r.begin(), r.end());
+  }
+  return planned_granule_r_min(c.sources[k]);
+}
+
+// A wall that cuts a granule's container sphere (centre, D/2) by more than one primary radius
+// would hold the granule's outer primaries inside it: the builder packs them against the
+// container, so at that depth some of them lie in the wall. Refused before the build (which takes
+// seconds to minutes), for `granum check` too, which does not build; a shallower cut is left to
+// the exact check of the built primaries (check_room) in `granum run`.
+void check_granule_walls(const CaseConfig& c, const ParticleSourceSpec& s) {
+  if (!s.stage.empty()) return;  // the walls may have moved by then
+  const real_t R = 0.5 * s.granule.diameter, r = planned_granule_r_min(s);
+  for (const auto& ws : c.walls)
+    for (const auto& w : make_walls(ws, 0)) {
+      Vec3 n;
+      const real_t gap = w.gap(s.center, R, n);
+      if (!(gap < -r)) continue;
+      const auto it = s.where_key.find("center");
+      throw InputError(fmt::format(
+          "{}: {}.center = [{:g}, {:g}, {:g}]: wall '{}' ({}, {}) cuts the granule's sphere (D = {:g} m) by {:.4g} m, "
+          "more than a primary radius ({:.4g} m): the granule's outer primaries would start inside the wall{}. Move "
+          "the granule's center or the wall",
+          it != s.where_key.end() ? it->second : s.where, s.granule_path, s.center.x, s.center.y, s.center.z, w.name,
+          ws.type, ws.where, s.granule.diameter, -gap, r,
+          std::any_of(c.lab_tests.begin(), c.lab_tests.end(), [](const auto& l) { return l->section() == "crush"; })
+              ? " (a [crush] plate must start outside the granule)"
+              : ""));
+    }
 }
 
 // Primaries of a granule source (built, or not built: none), planned count when not built.
@@ -390,6 +491,8 @@ BuiltCase build_case(const CaseConfig& c, const BuildOptions& opt) {
   b.dt_rayleigh = std::numeric_limits<real_t>::max();
   real_t dt_bond = std::numeric_limits<real_t>::max();  // [bonds] (bond_section.hpp)
   b.granules.build = opt.granules;
+  for (const auto& s : c.sources)
+    if (s.kind == SourceKind::granule) check_granule_walls(c, s);
   for (std::size_t k = 0; k < c.sources.size(); ++k) {
     const ParticleSourceSpec& s = c.sources[k];
     // requests that cannot be placed are refused before any work (initial_overlaps.hpp)
@@ -397,7 +500,9 @@ BuiltCase build_case(const CaseConfig& c, const BuildOptions& opt) {
       check_source_bounded(s, pi / 6 * make_distribution(s.dist).mean_d3());
     else if (s.kind == SourceKind::random)
       check_source_bounded(s, (4.0 / 3.0) * pi * mean_cube(s.r_min, s.r_max));
-    b.dt_rayleigh = std::min(b.dt_rayleigh, source_rayleigh(c, k, b.granules));
+    std::int64_t imported = 0;
+    b.dt_rayleigh = std::min(b.dt_rayleigh, source_rayleigh(c, k, b.granules, imported));
+    b.planned_particles += imported;
     if (c.bonds && (s.kind == SourceKind::lattice || s.kind == SourceKind::random || s.kind == SourceKind::granule))
       dt_bond = std::min(
           dt_bond, bond_step(c.bonds->params, s.kind == SourceKind::granule ? granule_r_min(c, k, b.granules) : s.r_min,

@@ -31,7 +31,7 @@ struct BuiltCase {
   std::vector<int> wall_spec;                     // per sim wall: index of its [[wall]]
   real_t dt_rayleigh = 0;                         // over every grain the case will hold [s]
   real_t dt = 0;                                  // [s]
-  std::int64_t planned_particles = 0;             // grains of all sources (random by volume: estimate)
+  std::int64_t planned_particles = 0;  // grains of all sources, imported ones too (random by volume: estimate)
   std::vector<std::string> warnings;
   GranuleCache granules;
 };
@@ -55,6 +55,21 @@ const generate::Granule& granule_of(const CaseConfig& c, std::size_t k, GranuleC
 // Grains that lie in a wall (or outside [domain]): an InputError naming the source and the wall.
 void check_room(const CaseConfig& c, const ParticleSourceSpec& s, const std::vector<state::ParticleInit>& ps,
                 const sim::Simulation& sim, const std::vector<int>& wall_spec);
+
+// Smallest primary radius of granule source `s` before it is built [m]: the radius the builder's
+// step 1 gives, D ((1 - phi)/N)^(1/3) / 2 for equal primaries, and the distribution's d_min
+// scaled by (V_solid / (N E[V]))^(1/3) for a distribution (d_min / 2 with N drawn).
+real_t planned_granule_r_min(const ParticleSourceSpec& s);
+
+// A granule file (io/granule_file.hpp): its first line starts with "# granum granule".
+bool is_granule_file(const std::string& path);
+
+// The overlap tolerance in use for a file or dump source [-] (docs/case-file.md, [[particles]]
+// file): overlap_tolerance when given; else, for a granule file, 1.5 x the max_overlap its header
+// records (at least 1e-6), or 0.01 (10 x the builder's default overlap_bound) when it records
+// none; else the key's default, 1e-6. The builder relaxes the primaries to small but nonzero
+// overlaps, so the plain default would refuse every saved granule.
+real_t overlap_tolerance_of(const ParticleSourceSpec& s);
 
 // The Simulation's walls built from one [[wall]] (a box gives up to six planes).
 std::vector<walls::Wall> make_walls(const WallSpec& w, int material);

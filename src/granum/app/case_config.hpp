@@ -98,9 +98,10 @@ struct ParticleSourceSpec {
   Vec3 velocity{};          // lattice, random [m/s]
   Vec3 angular_velocity{};  // lattice, random [rad/s], in the global frame (docs/case-file.md)
   // file / dump
-  std::string path;                 // resolved against the case file's folder
-  std::vector<std::string> types;   // dump: material of type 1, 2, ...
-  real_t overlap_tolerance = 1e-6;  // [-] of the smaller radius
+  std::string path;                      // resolved against the case file's folder
+  std::vector<std::string> types;        // dump: material of type 1, 2, ...
+  real_t overlap_tolerance = 1e-6;       // [-] of the smaller radius
+  bool overlap_tolerance_given = false;  // false: the default, or a granule file's (overlap_tolerance_of)
   // lattice
   Vec3 origin{}, spacing{};
   int counts[3] = {0, 0, 0};

@@ -1,13 +1,20 @@
 // `granum check CASE`: the report of a built case (docs/cli.md), and its run-time estimate.
 //
 // The estimate is steps x grains x cost per grain-step. The steps come from the stages
-// (preflight.hpp: stage_steps). The cost per grain-step is measured: on up to 200 trial steps of
-// the initial grains when the case starts with all its grains; otherwise (a pour, or grains
-// inserted by a later stage) by a calibration run of the case's own contact law, material and
-// time step on a dense simple-cubic block of 8 x 8 x 8 grains of the pour's mean size, touching
-// with an overlap of 1e-4 R (6 contacts per inner grain, near the 4-6 of a settled packing), for
-// up to 400 steps or 0.5 s. The planned grain count is used for every stage, so a pour stage,
-// whose count grows from 0, is over-estimated: the figure is an upper bound of the pour's share.
+// (preflight.hpp: stage_steps), and for the stages a lab test generates from the test
+// (LabTestSpec::estimate_steps: [crush] gives the steps expected to a stated displacement and a
+// bound). The cost per grain-step is measured: on up to 200 trial steps of the initial grains
+// when the case starts with all its grains; otherwise (a pour, grains inserted by a later stage,
+// a granule that check does not build) by a calibration run of the case's own contact law,
+// material and time step on a dense simple-cubic block of 8 x 8 x 8 grains of the pour's mean
+// size (a granule's primary size), touching with an overlap of 1e-4 R (6 contacts per inner grain,
+// near the 4-6 of a settled packing), for up to 400 steps or 0.5 s. With [bonds] the trial grains
+// and the block are bonded first (the block's touching pairs: 6 bonds per inner grain, near the
+// 5.7 of a built granule), so the cost includes the bonds. The planned grain count is used for
+// every stage, so a pour stage, whose count grows from 0, is over-estimated: the figure is an
+// upper bound of the pour's share. A granule that `granum run` builds costs at most its max_steps
+// builder steps on its primaries, at the block's cost without bonds.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +24,7 @@
 
 #include "granum/app/check_command.hpp"
 
+#include "granum/app/bond_section.hpp"
 #include "granum/app/case_builder.hpp"
 #include "granum/app/commands.hpp"
 #include "granum/app/pair_table.hpp"
@@ -54,8 +62,10 @@ std::string describe_end(const StageSpec& s) {
   return {};
 }
 
-// Seconds per grain and step of `sim` itself, from up to 200 trial steps or 1 s.
-double trial_cost(sim::Simulation& sim) {
+// Seconds per grain and step of `sim` itself, from up to 200 trial steps or 1 s; bonded first
+// when the case has [bonds] (the sim is check's own and is dropped after).
+double trial_cost(const CaseConfig& c, sim::Simulation& sim) {
+  if (c.bonds) create_stage_bonds(c.bonds, sim, c.bonds->at_stage);
   const auto t0 = std::chrono::steady_clock::now();
   sim.compute_forces();
   int k = 0;
@@ -69,16 +79,19 @@ double trial_cost(sim::Simulation& sim) {
 
 // Seconds per grain and step of a dense calibration block (see the file comment); 0 if the case
 // has no grain material.
-double calibration_cost(const CaseConfig& c, const BuiltCase& b) {
+double calibration_cost(const CaseConfig& c, const BuiltCase& b, bool bonded) {
   const ParticleSourceSpec* src = nullptr;
   for (const auto& s : c.sources)
-    if (s.kind == SourceKind::random || s.kind == SourceKind::lattice) {
+    if (s.kind == SourceKind::random || s.kind == SourceKind::lattice || s.kind == SourceKind::granule) {
       src = &s;
-      if (s.pour) break;
+      if (s.pour || s.kind == SourceKind::granule) break;
     }
   int mat = -1;
   real_t r = 0;
-  if (src) {
+  if (src && src->kind == SourceKind::granule) {
+    mat = b.sim->materials().index_of(src->material);
+    r = planned_granule_r_min(*src);
+  } else if (src) {
     mat = b.sim->materials().index_of(src->material);
     r = !src->dist.kind.empty() ? 0.5 * std::cbrt(make_distribution(src->dist).mean_d3())
                                 : 0.5 * (src->r_min + std::max(src->r_min, src->r_max));
@@ -109,6 +122,7 @@ double calibration_cost(const CaseConfig& c, const BuiltCase& b) {
         p.x = Vec3{i * a, j * a, k * a};
         cal.add_particle(p);
       }
+  if (bonded && c.bonds) create_stage_bonds(c.bonds, cal, c.bonds->at_stage);
   const auto t0 = std::chrono::steady_clock::now();
   cal.compute_forces();
   int steps = 0;
@@ -142,37 +156,76 @@ int check_case(const CaseConfig& c, BuiltCase& b) {
   for (const auto& line : pair_table_text(pair_table(c, sim))) std::printf("  %s\n", line.c_str());
   std::printf("Rayleigh step:   %.6g s (smallest grain)\n", b.dt_rayleigh);
   std::printf("time step:       %.6g s = %.3g dt_Rayleigh\n", b.dt, b.dt / b.dt_rayleigh);
-  double steps = 0;
-  bool open_ended = false, upper = false;
+  // steps: `expected` to each stage's end (a lab test's: to the point it states), `bound` the
+  // sum of the bounds (-1 once a stage has none)
+  double steps = 0, bound = 0;
+  bool open_ended = false, upper = false, lab_expected = false;
   for (std::size_t k = 0; k < c.stages.size(); ++k) {
     const StageSpec& s = c.stages[k];
     bool bounded = false;
-    const double n = stage_steps(c, b, k, bounded);
+    double n = stage_steps(c, b, k, bounded), n_max = n;
+    std::string text =
+        n < 0 ? "steps unknown (no max_time)" : fmt::format("{}{:.0f} steps", bounded ? "at most " : "", n);
+    if (s.end == EndKind::lab_test && s.owner >= 0) {
+      const protocol::StepEstimate e =
+          c.lab_tests[static_cast<std::size_t>(s.owner)]->estimate_steps(c, b, c.stages[k]);
+      if (e.expected >= 0) {
+        n = e.expected;
+        n_max = e.at_most;
+        bounded = false;
+        lab_expected = lab_expected || e.at_most != e.expected;
+        text = e.at_most == e.expected ? fmt::format("{:.0f} steps ({})", n, e.basis) : "steps " + e.basis;
+      }
+    }
     if (n < 0)
       open_ended = true;
     else
       steps += n;
+    bound = bound < 0 || n_max < 0 ? -1 : bound + n_max;
     upper = upper || bounded;
-    std::printf(
-        "stage %zu:         %s%s ends %s; %s\n", k + 1, s.name.c_str(),
-        s.kind.empty() ? "" : (" [" + s.kind + "]").c_str(), describe_end(s).c_str(),
-        n < 0 ? "steps unknown (no max_time)" : fmt::format("{}{:.0f} steps", bounded ? "at most " : "", n).c_str());
+    std::printf("stage %zu:         %s%s ends %s; %s\n", k + 1, s.name.c_str(),
+                s.kind.empty() ? "" : (" [" + s.kind + "]").c_str(), describe_end(s).c_str(), text.c_str());
   }
   for (const auto& l : c.lab_tests) std::printf("%s", l->check_text().c_str());
   for (const auto& w : b.warnings) std::printf("warning:         %s\n", w.c_str());
   // trial steps on the initial grains (they also catch an immediate blow-up); a calibration block
-  // when grains are still to come (a pour)
+  // when grains are still to come (a pour, a granule)
   const bool later = b.planned_particles > static_cast<std::int64_t>(sim.particles().n_owned());
-  double cost = sim.particles().n_owned() > 0 ? trial_cost(sim) : 0;
-  if (later || cost <= 0) cost = calibration_cost(c, b);
+  double cost = sim.particles().n_owned() > 0 ? trial_cost(c, sim) : 0;
+  if (later || cost <= 0) cost = calibration_cost(c, b, true);
   const double grains = static_cast<double>(std::max<std::int64_t>(b.planned_particles, 1));
-  std::printf("estimated steps: %s%.0f\n", open_ended ? "at least " : (upper ? "at most " : ""), steps);
-  if (cost > 0)
-    std::printf("estimated time:  %s%s for %.0f grains at %.3g s per grain-step (%d threads; %s)\n",
-                open_ended ? "at least " : (upper ? "at most " : ""), format_duration(steps * grains * cost).c_str(),
-                grains, cost, omp_get_max_threads(),
-                later ? "calibration block of 512 grains; the pour counted at its full grain count"
-                      : "measured on the first grains");
+  // "about" once a lab test's expected count is in (then the sum of the bounds follows)
+  const char* qual = open_ended ? "at least " : (lab_expected ? "about " : (upper ? "at most " : ""));
+  const std::string bound_text =
+      lab_expected && !open_ended && bound > steps ? fmt::format(" (at most {:.0f})", bound) : std::string();
+  std::printf("estimated steps: %s%.0f%s\n", qual, steps, bound_text.c_str());
+  if (cost > 0) {
+    std::string source = later ? "calibration block of 512 grains" : "measured on the first grains";
+    if (c.bonds) source += ", bonded";
+    if (later && b.planned_particles > 0 &&
+        std::any_of(c.sources.begin(), c.sources.end(), [](const auto& s) { return s.pour; }))
+      source += "; the pour counted at its full grain count";
+    std::printf("estimated time:  %s%s%s for %.0f grains at %.3g s per grain-step (%d threads; %s)\n", qual,
+                format_duration(steps * grains * cost).c_str(),
+                bound_text.empty() ? "" : fmt::format(" (at most {})", format_duration(bound * grains * cost)).c_str(),
+                grains, cost, omp_get_max_threads(), source.c_str());
+  }
+  // the granule builds `granum run` does first (check does not build): bounded by max_steps
+  const bool granules =
+      std::any_of(c.sources.begin(), c.sources.end(), [](const auto& s) { return s.kind == SourceKind::granule; });
+  const double build_cost = granules ? calibration_cost(c, b, false) : 0;
+  for (std::size_t k = 0; k < c.sources.size(); ++k) {
+    const ParticleSourceSpec& s = c.sources[k];
+    if (s.kind != SourceKind::granule || !(build_cost > 0)) continue;
+    const double n = static_cast<double>(s.granule.count > 0 ? s.granule.count : b.planned_particles);
+    std::printf(
+        "granule build:   %s: at most %s (max_steps = %lld builder steps on %.0f primaries at %.3g s per "
+        "grain-step, the block's cost without bonds); the builds measured took 7,000-37,000 steps "
+        "(docs/models/granule_builder.md), about %s at 37,000\n",
+        s.where.c_str(), format_duration(static_cast<double>(s.granule.max_steps) * n * build_cost).c_str(),
+        static_cast<long long>(s.granule.max_steps), n, build_cost,
+        format_duration(std::min<double>(37000, static_cast<double>(s.granule.max_steps)) * n * build_cost).c_str());
+  }
   std::printf("ok\n");
   return exit_ok;
 }

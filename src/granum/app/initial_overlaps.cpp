@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "granum/app/case_builder.hpp"
 #include "granum/core/error.hpp"
 #include "granum/neighbor/neighbor_list.hpp"
 
@@ -14,10 +15,12 @@ namespace {
 
 constexpr std::size_t kShow = 20;
 
-real_t tolerance_of(const CaseConfig& c, int source) {
-  if (source < 0) return 1e-6;
-  const ParticleSourceSpec& s = c.sources[static_cast<std::size_t>(source)];
-  return s.kind == SourceKind::file || s.kind == SourceKind::dump ? s.overlap_tolerance : 1e-6;
+// per source; a file or dump its overlap_tolerance in use (a granule file's from its header)
+std::vector<real_t> tolerances(const CaseConfig& c) {
+  std::vector<real_t> out;
+  for (const auto& s : c.sources)
+    out.push_back(s.kind == SourceKind::file || s.kind == SourceKind::dump ? overlap_tolerance_of(s) : 1e-6);
+  return out;
 }
 
 std::string describe(const CaseConfig& c, const sim::Simulation& sim, std::size_t slot, std::size_t first_new,
@@ -53,6 +56,8 @@ void check_initial_overlaps(const CaseConfig& c, const sim::Simulation& sim, std
   neighbor::CellList cells;
   neighbor::PairList pairs;
   cells.build(p, sim.config().domain, 0, pairs);
+  const std::vector<real_t> source_tol = tolerances(c);
+  auto tolerance_of = [&](int source) { return source < 0 ? 1e-6 : source_tol[static_cast<std::size_t>(source)]; };
   for (std::size_t r = 0; r < pairs.size(); ++r) {
     const auto i = static_cast<std::size_t>(pairs.i[r]), j = static_cast<std::size_t>(pairs.j[r]);
     if (i < first_new && j < first_new) continue;  // both settled already: not an initial overlap
@@ -63,7 +68,7 @@ void check_initial_overlaps(const CaseConfig& c, const sim::Simulation& sim, std
     const real_t dist = norm(sim.config().domain.separation(p.x[i], p.x[j]));
     const real_t delta = p.radius[i] + p.radius[j] - dist;
     const real_t rmin = std::min(p.radius[i], p.radius[j]);
-    const real_t tol = std::max(tolerance_of(c, source_of(i)), tolerance_of(c, source_of(j)));
+    const real_t tol = std::max(tolerance_of(source_of(i)), tolerance_of(source_of(j)));
     if (delta > tol * rmin) ov.push_back({std::min(i, j), std::max(i, j), delta, delta / rmin});
   }
   if (ov.empty()) return;

@@ -58,7 +58,8 @@ const KeyTable& particles_import_keys() {
       {
           {"overlap_tolerance", KeyType::number, "-", Range::non_negative(), 1e-6, "",
            "imported grains overlapping by more than this fraction of the smaller radius, or deeper in a wall than "
-           "this fraction of their radius, are an error"},
+           "this fraction of their radius, are an error; not given for a granule file: 1.5 x the max_overlap its "
+           "header records (0.01 if none)"},
       },
       "particles"};
   return t;

@@ -321,6 +321,7 @@ ParticleSourceSpec read_source(const toml::table& t, const std::string& path, st
       s.path = r.string(source);
       if (s.path.empty()) r.fail(source, "expected a file name");
       s.overlap_tolerance = r.number_or_default("overlap_tolerance");
+      s.overlap_tolerance_given = r.has("overlap_tolerance");
       if (s.kind == SourceKind::dump) {
         s.types = r.string_list("types");
         if (s.types.empty())

@@ -23,8 +23,8 @@ void write_granule(const std::filesystem::path& path, const generate::Granule& g
   std::string s = fmt::format("{}\n", kMagic);
   s += fmt::format("# diameter_m = {}\n# porosity = {}\n# porosity_target = {}\n# seed = {}\n# count = {}\n",
                    g(gr.spec.diameter), g(gr.porosity), g(gr.spec.porosity), gr.spec.seed, gr.x.size());
-  s += fmt::format("# coordination = {}\n# gap_tolerance = {}\n# bond_pairs = {}\n", g(gr.coordination),
-                   g(gr.spec.gap_tolerance), gr.bond_pairs);
+  s += fmt::format("# coordination = {}\n# gap_tolerance = {}\n# bond_pairs = {}\n# max_overlap = {}\n",
+                   g(gr.coordination), g(gr.spec.gap_tolerance), gr.bond_pairs, g(gr.max_overlap));
   s += "id,radius,material,x,y,z\n";
   for (std::size_t k = 0; k < gr.x.size(); ++k)
     s += fmt::format("{},{},{},{},{},{}\n", gr.id[k], g(gr.radius[k]), material, g(gr.x[k].x), g(gr.x[k].y),
@@ -83,6 +83,10 @@ GranuleFile read_granule(const std::filesystem::path& path) {
   num("coordination", f.coordination);
   num("gap_tolerance", f.gap_tolerance);
   num("bond_pairs", f.bond_pairs);
+  if (head.count("max_overlap")) {  // optional: older files lack it
+    num("max_overlap", f.max_overlap);
+    if (!(f.max_overlap >= 0)) fail(head["max_overlap"].second, "max_overlap must be >= 0 [-]");
+  }
   if (!(f.diameter > 0)) fail(head["diameter_m"].second, "diameter_m must be > 0 [m]");
   if (f.count < 1) fail(head["count"].second, "count must be >= 1");
   // A file cut short while written elsewhere: the last row without its newline, or fewer rows.

@@ -11,8 +11,11 @@
 //   # coordination = 0.2            touching pairs x 2 / N [-]
 //   # gap_tolerance = 0.01          bond pairs: gap <= tol * min(r_i, r_j) [-]
 //   # bond_pairs = 51000
+//   # max_overlap = 0.0004          largest overlap of a pair or with the container / min radius [-]
 //   id,radius,material,x,y,z        [-], [m], name, [m] (container centre at the origin)
-// Numbers are written in the shortest form that reads back to the same double.
+// Numbers are written in the shortest form that reads back to the same double. max_overlap is
+// optional on reading (files written before it was recorded have none): a case that loads the
+// file takes its default overlap_tolerance from it (docs/case-file.md, [[particles]] file).
 #pragma once
 #include <filesystem>
 #include <string>
@@ -27,6 +30,7 @@ struct GranuleFile {
   real_t diameter = 0, porosity = 0, porosity_target = 0, coordination = 0, gap_tolerance = 0;
   std::uint64_t seed = 0;
   std::int64_t count = 0, bond_pairs = 0;
+  real_t max_overlap = -1;                  // [-]; -1: not recorded (an older file)
   std::vector<ImportedParticle> primaries;  // in file order (by id)
 };
 

@@ -81,6 +81,13 @@ class LabTest {
   virtual void remap_stages(LabContext&, const std::vector<std::string>& /*old_names*/) {}
 };
 
+// `granum check`'s step count of a stage a lab test generates, whose end only the running test
+// knows: `expected` steps to the point `basis` states, `at_most` a bound; -1 where unknown.
+struct StepEstimate {
+  double expected = -1, at_most = -1;
+  std::string basis;
+};
+
 // A parsed section: plain config, resolved against the case's walls and stages.
 struct LabTestSpec {
   virtual ~LabTestSpec() = default;
@@ -98,6 +105,11 @@ struct LabTestSpec {
   virtual std::string where() const = 0;
   // What `granum check` prints about it (generated stages, derived speeds), lines.
   virtual std::string check_text() const { return {}; }
+  // The steps of stage `s` (one it generated) for `granum check`, from the built case (whose
+  // grains may be still to come: a granule that check does not build).
+  virtual StepEstimate estimate_steps(const app::CaseConfig&, const app::BuiltCase&, const app::StageSpec&) const {
+    return {};
+  }
   virtual std::unique_ptr<LabTest> start(const app::BuiltCase&) const = 0;
 };
 

@@ -46,6 +46,8 @@ class CrushModule final : public LabTestSpec {
   void complete(app::CaseConfig& c, const app::TableReader& r) override;
   void config_json(app::JsonWriter& j) const override;
   std::string check_text() const override;
+  StepEstimate estimate_steps(const app::CaseConfig& c, const app::BuiltCase& b,
+                              const app::StageSpec& s) const override;
   std::string where() const override { return e_.where; }
   std::unique_ptr<LabTest> start(const app::BuiltCase& b) const override;
   const CrushSpec& spec() const { return e_; }

@@ -1,9 +1,11 @@
 // [crush]: its key table, its reader, the two stages it generates (crush_module.hpp).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
+#include "granum/app/case_builder.hpp"
 #include "granum/app/case_config.hpp"
 #include "granum/app/case_parser.hpp"
 #include "granum/app/json_writer.hpp"
@@ -223,6 +225,59 @@ std::string CrushModule::check_text() const {
       e_.top, e_.bottom, e_.symmetric ? "both move" : "the top one moves", e_.speed, 100 * e_.stop_drop,
       e_.max_displacement > 0 ? fmt::format(" or at s = {:g} m", e_.max_displacement)
                               : std::string(" or at s = 0.5 d"));
+}
+
+// Fraction of the granule diameter by which the compression is expected to be over: bonded
+// granules break at s = 0.025-0.075 d (0.05-0.15 mm of plate travel for a 2 mm zeolite granule,
+// issue 9; 0.047 d for examples/granule/granule-small.toml), and the run stops stop_margin later.
+constexpr double kExpectedBreakage = 0.08;
+
+// The approach lasts approach_gap / speed (the plates are placed at that gap first; a plate
+// nearer stays, so at most); the compression at most max_displacement / speed, and it is expected
+// to end at s = 0.08 d + stop_margin. d and the mean grain diameter come from the grains the case
+// starts with, else from its granule sources (not built by `granum check`: D, and the primaries'
+// diameter D ((1 - phi) / N)^(1/3), the smallest for a size distribution).
+StepEstimate CrushModule::estimate_steps(const app::CaseConfig& c, const app::BuiltCase& b,
+                                         const app::StageSpec& s) const {
+  double d = 0, d_mean = 0;
+  const auto& p = b.sim->particles();
+  if (p.n_owned() > 0) {
+    double lo = std::numeric_limits<double>::max(), hi = -lo, sum = 0;
+    for (std::size_t k = 0; k < p.n_owned(); ++k) {
+      const double a = dot(p.x[k], e_.axis);
+      lo = std::min(lo, a - p.radius[k]);
+      hi = std::max(hi, a + p.radius[k]);
+      sum += 2 * p.radius[k];
+    }
+    d = hi - lo;
+    d_mean = sum / static_cast<double>(p.n_owned());
+  } else {
+    for (const auto& src : c.sources)
+      if (src.kind == app::SourceKind::granule && src.granule.diameter > d) {
+        d = src.granule.diameter;
+        d_mean = 2 * app::planned_granule_r_min(src);
+      }
+  }
+  if (!(d > 0) || !(b.dt > 0)) return {};
+  if (e_.diameter > 0) d = e_.diameter;
+  const double per_m = 1 / (e_.speed * b.dt);  // steps per metre of relative plate travel
+  StepEstimate out;
+  if (s.name == "approach") {
+    const double gap = e_.approach_gap > 0 ? e_.approach_gap : 0.05 * d_mean;
+    out.expected = out.at_most = std::ceil(gap * per_m);
+    out.basis = fmt::format("approach_gap {:.4g} m / speed", gap);
+    return out;
+  }
+  const double max_s = e_.max_displacement > 0 ? e_.max_displacement : 0.5 * d;
+  const double margin = e_.stop_margin >= 0 ? e_.stop_margin : 0.02 * d;
+  const double s_exp = std::min(max_s, kExpectedBreakage * d + margin);
+  out.expected = std::ceil(s_exp * per_m);
+  out.at_most = std::ceil(max_s * per_m);
+  out.basis = fmt::format(
+      "about {:.0f} to s = {:.4g} m = {:g} d + stop_margin (a typical breakage and the stop after it; the "
+      "breakage itself is not known before the run), at most {:.0f} to max_displacement = {:.4g} m",
+      out.expected, s_exp, kExpectedBreakage, out.at_most, max_s);
+  return out;
 }
 
 }  // namespace granum::protocol
