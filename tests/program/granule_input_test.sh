@@ -27,6 +27,10 @@ fail() { echo "FAIL: $*"; exit 1; }
 py=/usr/bin/python3
 
 # --- the tiny granule: built, saved, bonded, crushed; then check's estimate against the run
+# one thread for the timed runs and their estimates: on a machine shared with other jobs two
+# threads' barriers make the wall time vary several-fold between two calls (measured: 200 to
+# 14,000 steps/s for one 1,728-grain block within a minute), one thread much less
+export OMP_NUM_THREADS=1
 "$granum" run build_crush.toml --out run_build -q > build.log 2>&1
 rc=$?
 [[ $rc -eq 0 ]] || { cat build.log; fail "build_crush: exit status $rc, expected 0"; }
@@ -38,6 +42,7 @@ grep -q "^# max_overlap = " tiny.csv || fail "tiny.csv records no max_overlap"
 rc=$?
 [[ $rc -eq 0 ]] || { cat load_crush.log; fail "load_crush: exit status $rc, expected 0"; }
 "$granum" check load_crush.toml > check_load_crush.txt 2>&1 || { cat check_load_crush.txt; fail "check load_crush"; }
+export OMP_NUM_THREADS=2
 $py - << 'PY' || fail "estimates"
 import json, re
 def estimate(path):
