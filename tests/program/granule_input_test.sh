@@ -9,7 +9,8 @@
 #  - load.toml loads tiny.csv without overlap_tolerance (the granule file's default, 1.5 x its
 #    recorded max_overlap) and bonds the number of pairs within gap_tolerance, counted here by
 #    brute force from the file, and the number build_crush.toml bonded; a tolerance below the
-#    recorded max_overlap is refused (the default is what lets it in);
+#    recorded max_overlap is refused (the default is what lets it in); a time step too long for
+#    the loaded primaries' bonds is warned of;
 #  - bad granule files (missing, cut inside a row, cut at a row boundary, cut inside the header,
 #    another version, a LIGGGHTS dump, binary bytes) and plates that start inside the granule
 #    (a file granule at step 0; a wall through a granule the case builds, refused before the
@@ -99,6 +100,11 @@ small=$($py -c "print(0.5 * $max_ov)")
 out=$("$granum" check load.toml --set "particles[1].overlap_tolerance=$small" 2>&1)
 rc=$?
 [[ $rc -eq 2 && $out == *"tiny.csv"*"overlap"* ]] || { echo "$out" | head; fail "a tolerance below max_overlap was accepted (rc $rc)"; }
+
+# the bonds' time scale of the loaded primaries is checked as for generated ones: dt = 0.3 dt_R is
+# 0.3 x 9.37e-7 s / sqrt(m / (kb_n A)) = 5.64e-7 s = 0.50 of it (r = 0.122 mm, rho = 2000 kg/m^3)
+out=$("$granum" check load.toml --set simulation.dt_rayleigh_fraction=0.3 2>&1)
+[[ $out == *"is 0.498 of the bonds' time scale"* ]] || { echo "$out" | grep warning; fail "no bond time-step warning for a granule file"; }
 
 # --- bad granule files and plates inside the granule: run and check, exit 2, file and line or key
 n=$(grep -c "" tiny.csv)

@@ -268,8 +268,10 @@ real_t mean_cube(real_t a, real_t b) { return b > a ? (b * b * b * b - a * a * a
 real_t granule_r_min(const CaseConfig& c, std::size_t k, GranuleCache& cache);  // below
 void check_granule_walls(const CaseConfig& c, const ParticleSourceSpec& s);     // below
 
-// Rayleigh step of the smallest grain of a source [s]; `imported` the grains of a file or dump.
-real_t source_rayleigh(const CaseConfig& c, std::size_t k, GranuleCache& cache, std::int64_t& imported) {
+// Rayleigh step of the smallest grain of a source [s]; for a file or dump, `imported` its grains
+// and `bond_dt` the smallest bond time scale among them (with [bonds]; bond_section.hpp) [s].
+real_t source_rayleigh(const CaseConfig& c, std::size_t k, GranuleCache& cache, std::int64_t& imported,
+                       real_t& bond_dt) {
   const ParticleSourceSpec& s = c.sources[k];
   auto step = [&](real_t r, int m) {
     const state::Material& mm = c.materials[static_cast<std::size_t>(m)].m;
@@ -281,7 +283,12 @@ real_t source_rayleigh(const CaseConfig& c, std::size_t k, GranuleCache& cache, 
   real_t best = std::numeric_limits<real_t>::max();
   const auto ps = import(c, s);
   imported = static_cast<std::int64_t>(ps.size());
-  for (const auto& p : ps) best = std::min(best, step(p.init.radius, p.init.material));
+  for (const auto& p : ps) {
+    best = std::min(best, step(p.init.radius, p.init.material));
+    if (c.bonds)
+      bond_dt = std::min(bond_dt, bond_step(c.bonds->params, p.init.radius,
+                                            c.materials[static_cast<std::size_t>(p.init.material)].m.density));
+  }
   return best;
 }
 
@@ -501,7 +508,7 @@ BuiltCase build_case(const CaseConfig& c, const BuildOptions& opt) {
     else if (s.kind == SourceKind::random)
       check_source_bounded(s, (4.0 / 3.0) * pi * mean_cube(s.r_min, s.r_max));
     std::int64_t imported = 0;
-    b.dt_rayleigh = std::min(b.dt_rayleigh, source_rayleigh(c, k, b.granules, imported));
+    b.dt_rayleigh = std::min(b.dt_rayleigh, source_rayleigh(c, k, b.granules, imported, dt_bond));
     b.planned_particles += imported;
     if (c.bonds && (s.kind == SourceKind::lattice || s.kind == SourceKind::random || s.kind == SourceKind::granule))
       dt_bond = std::min(
