@@ -65,4 +65,19 @@ PY
 for f in e_log_sigma eoed_vs_sigma k0_vs_sigma settlement_vs_time p_vs_u tracked_velocities; do
   [[ -s $work/oedometer-sample1/plots/$f.png ]] || { echo "FAIL oedometer-sample1: no plots/$f.png"; status=1; }
 done
+# the small bonded granule: built, bonded, pressed until it breaks (exit 0, the force dropped
+# after its peak); bonds broke in tension and shear and the granule fell apart into fragments
+run granule-small "$examples/granule/granule-small.toml"
+/usr/bin/python3 - "$work/granule-small/run.json" << 'PY' || { echo "FAIL granule-small: run.json"; status=1; }
+import json, sys
+j = json.load(open(sys.argv[1]))
+c = j["crush"]
+f = c["fragments"]
+print(f"  granule-small: F_B {c['f_b']:.3g} N at s_B {1e3 * c['s_b']:.4f} mm, {c['broken_tension']} + "
+      f"{c['broken_shear']} of {c['bonds_start']} bonds broken, {f['count']} fragments, largest "
+      f"{f['largest_fraction']:.3f}; max I {c['max_inertial_number']:.2g}, max imbalance {c['max_balance']:.2g}")
+ok = (j["status"] == "completed" and c["broken"] and c["stopped_by"] == "drop" and c["broken_tension"] > 0
+      and f["count"] >= 2 and f["largest_fraction"] < 1)
+sys.exit(0 if ok else 1)
+PY
 exit $status

@@ -96,6 +96,27 @@ TEST(CrushAnalysis, HertzFitReturnsTheModulusAndTheSlope) {
   EXPECT_GT(h.points, 100u);
 }
 
+TEST(CrushAnalysis, HertzFitFromAForceLeavesOutTheSeating) {
+  // a seating start, F = 0.05 F_B (s / s_seat)^0.5 (the first grains under the plates take load
+  // at once), then Hertz, F = c s^1.5, continuous at s_seat: from 0.05 F_B the fit returns E* and
+  // the slope 1.5 exactly; over all rows the seating pulls the slope well below 1.5
+  const double e = 3e9, d = 2e-3, c = e * std::sqrt(d) / 3, f_b = 30;
+  const double s_hz = std::pow(f_b / c, 2.0 / 3.0), s_seat = std::pow(0.05 * f_b / c, 2.0 / 3.0);
+  std::vector<double> s, f;
+  for (int k = 1; k <= 300; ++k) {
+    const double x = s_hz * k / 300.0;
+    s.push_back(x);
+    f.push_back(x < s_seat ? 0.05 * f_b * std::sqrt(x / s_seat) : c * x * std::sqrt(x));
+  }
+  const HertzFit all = fit_hertz(s, f, d, 0.3 * f_b, s.size(), 0);
+  const HertzFit from = fit_hertz(s, f, d, 0.3 * f_b, s.size(), 0.05 * f_b);
+  ASSERT_TRUE(all.ok && from.ok);
+  EXPECT_NEAR(from.slope, 1.5, 1e-9);
+  EXPECT_NEAR(from.e_eff / e, 1.0, 1e-12);
+  EXPECT_LT(all.slope, 1.3);
+  EXPECT_LT(from.points, all.points);
+}
+
 TEST(CrushAnalysis, HertzFitOfALinearCurveHasSlopeOne) {
   std::vector<double> s, f;
   for (int k = 0; k <= 100; ++k) {

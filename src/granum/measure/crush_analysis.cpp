@@ -29,13 +29,13 @@ Breakage find_breakage(const std::vector<double>& s, const std::vector<double>& 
 }
 
 HertzFit fit_hertz(const std::vector<double>& s, const std::vector<double>& f, double d, double f_limit,
-                   std::size_t end) {
+                   std::size_t end, double f_from) {
   HertzFit h;
   end = std::min({end, s.size(), f.size()});
   double num = 0, den = 0;
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   for (std::size_t k = 0; k < end; ++k) {
-    if (!(f[k] > 0 && f[k] <= f_limit && s[k] > 0)) continue;
+    if (!(f[k] > 0 && f[k] > f_from && f[k] <= f_limit && s[k] > 0)) continue;
     const double s15 = s[k] * std::sqrt(s[k]);
     num += f[k] * s15;
     den += s15 * s15;
@@ -56,7 +56,7 @@ HertzFit fit_hertz(const std::vector<double>& s, const std::vector<double>& f, d
   h.slope = h.points >= 2 && var > 0 ? (sxy - sx * sy / np) / var : 0;
   double r2 = 0;
   for (std::size_t k = 0; k < end; ++k) {
-    if (!(f[k] > 0 && f[k] <= f_limit && s[k] > 0)) continue;
+    if (!(f[k] > 0 && f[k] > f_from && f[k] <= f_limit && s[k] > 0)) continue;
     const double e = (f[k] - h.c * s[k] * std::sqrt(s[k])) / f[k];
     r2 += e * e;
   }

@@ -52,9 +52,10 @@ struct HertzFit {
   double s_max = 0;    // the largest s of the fitted rows [m]
   double rms_rel = 0;  // root mean square of (F_i - c s_i^1.5) / F_i over the rows [-]
 };
-// Rows [0, end) with 0 < F <= f_limit and s > 0; d the granule diameter [m].
+// Rows [0, end) with f_from < F <= f_limit and s > 0; d the granule diameter [m]. f_from > 0 leaves
+// out the seating of the first grains under the plates, where F grows by jumps.
 HertzFit fit_hertz(const std::vector<double>& s, const std::vector<double>& f, double d, double f_limit,
-                   std::size_t end);
+                   std::size_t end, double f_from = 0);
 
 inline double nominal_strength(double f_b, double d) { return 4.0 * f_b / (3.14159265358979323846 * d * d); }
 inline double hiramatsu_oka_strength(double f_b, double d) { return 2.8 * f_b / (3.14159265358979323846 * d * d); }

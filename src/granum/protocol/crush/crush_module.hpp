@@ -29,7 +29,7 @@ struct CrushSpec {
   real_t stop_drop = 0.5, stop_margin = -1;  // [-], [m]; -1: 0.02 x the diameter
   real_t max_displacement = 0;               // [m]; 0: 0.5 x the diameter
   real_t diameter = 0;                       // [m]; 0: the grains' extent along the axis at the start
-  real_t breakage_drop = 0.2, breakage_min = 0.1, hertz_fit_to = 0.3;    // [-]
+  real_t breakage_drop = 0.2, breakage_min = 0.1, hertz_fit_to = 0.3, hertz_fit_from = 0.05;  // [-]
   real_t approach_gap = 0;                                               // [m]; 0: 0.05 x the mean grain diameter
   real_t start_tolerance = 0;                                            // [m]; 0: 0.01 x the mean grain diameter
   real_t inertial_limit = 1e-3, balance_limit = 0.05, check_from = 0.1;  // [-]

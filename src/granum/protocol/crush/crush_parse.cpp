@@ -77,6 +77,8 @@ const app::KeyTable& crush_keys() {
            "contacts)"},
           {"hertz_fit_to", KeyType::number, "-", Range::open_closed(0, 1), 0.3, "",
            "the Hertz fit uses the rows before the peak with F up to this fraction of F_B"},
+          {"hertz_fit_from", KeyType::number, "-", Range::closed_open(0, 1), 0.05, "",
+           "and with F above this fraction of F_B (below it the first grains under the plates seat by jumps)"},
           {"approach_gap",
            KeyType::number,
            "m",
@@ -153,6 +155,9 @@ std::shared_ptr<LabTestSpec> parse_crush(const app::TableReader& o, const app::C
   e.breakage_drop = o.number_or_default("breakage_drop");
   e.breakage_min = o.number_or_default("breakage_min");
   e.hertz_fit_to = o.number_or_default("hertz_fit_to");
+  e.hertz_fit_from = o.number_or_default("hertz_fit_from");
+  if (!(e.hertz_fit_from < e.hertz_fit_to))
+    o.fail("hertz_fit_from", fmt::format("{:g}: expected below hertz_fit_to = {:g}", e.hertz_fit_from, e.hertz_fit_to));
   e.approach_gap = o.opt_number("approach_gap").value_or(0);
   e.start_tolerance = o.opt_number("start_tolerance").value_or(0);
   e.inertial_limit = o.number_or_default("inertial_limit");
@@ -212,7 +217,8 @@ void CrushModule::config_json(app::JsonWriter& j) const {
   j.value("diameter", e_.diameter)
       .value("breakage_drop", e_.breakage_drop)
       .value("breakage_min", e_.breakage_min)
-      .value("hertz_fit_to", e_.hertz_fit_to);
+      .value("hertz_fit_to", e_.hertz_fit_to)
+      .value("hertz_fit_from", e_.hertz_fit_from);
   j.value("approach_gap", e_.approach_gap).value("start_tolerance", e_.start_tolerance);
   j.value("inertial_limit", e_.inertial_limit).value("balance_limit", e_.balance_limit);
   j.value("check_from", e_.check_from).end_object();

@@ -61,7 +61,7 @@ Results analyse(const CrushSpec& e, const CrushRecord& r) {
   const double f_ref = out.breakage.found ? out.breakage.f_b : out.f_max;
   std::size_t end = s.size();
   if (out.breakage.found) end = out.breakage.peak + 1;
-  out.hertz = measure::fit_hertz(s, f, r.d, e.hertz_fit_to * f_ref, end);
+  out.hertz = measure::fit_hertz(s, f, r.d, e.hertz_fit_to * f_ref, end, e.hertz_fit_from * f_ref);
   for (const auto& row : r.curve) {
     if (!(row.s >= 0) || !(out.f_max > 0) || row.f < e.check_from * out.f_max) continue;
     ++out.rows_checked;
@@ -131,7 +131,10 @@ void CrushLab::summary_json(app::JsonWriter& j, LabContext& x) const {
   j.value("w_b", res.w_b).value("sigma_b", res.sigma_b).value("sigma_t_hiramatsu_oka", res.sigma_t);
   j.value("f_max", res.f_max).value("s_at_f_max", res.s_at_f_max);
   j.begin_object("hertz_fit").value("ok", res.hertz.ok).value("points", static_cast<std::int64_t>(res.hertz.points));
-  j.value("fit_to", e_.hertz_fit_to).value("c", res.hertz.c).value("e_eff", res.hertz.ok ? res.hertz.e_eff : nan);
+  j.value("fit_to", e_.hertz_fit_to)
+      .value("fit_from", e_.hertz_fit_from)
+      .value("c", res.hertz.c)
+      .value("e_eff", res.hertz.ok ? res.hertz.e_eff : nan);
   j.value("log_log_slope", res.hertz.slope).value("s_max", res.hertz.s_max).value("rms_rel", res.hertz.rms_rel);
   j.end_object();
   j.value("stopped_by", r_.stopped_by_drop ? "drop" : r_.reached_max ? "max_displacement" : "none");
@@ -177,9 +180,9 @@ std::string CrushLab::summary_text(LabContext& x) const {
                      100 * e_.breakage_drop, r_.curve.empty() ? 0.0 : 1e3 * r_.curve.back().s, res.f_max);
   if (res.hertz.ok)
     s += fmt::format(
-        "  Hertz fit F = (1/3) E* sqrt(d) s^1.5 up to {:g} F_B ({} rows): E_eff = {:.4g} MPa, log-log "
+        "  Hertz fit F = (1/3) E* sqrt(d) s^1.5 from {:g} to {:g} F_B ({} rows): E_eff = {:.4g} MPa, log-log "
         "slope {:.3f}\n",
-        e_.hertz_fit_to, res.hertz.points, res.hertz.e_eff / 1e6, res.hertz.slope);
+        e_.hertz_fit_from, e_.hertz_fit_to, res.hertz.points, res.hertz.e_eff / 1e6, res.hertz.slope);
   const measure::Fragments fr = fragments_now(x.sim);
   s += fmt::format("  fragments: {} ({} single grains), largest {:.4g} % of the mass\n", fr.count, fr.singles,
                    100 * fr.largest_fraction);
