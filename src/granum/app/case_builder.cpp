@@ -1,7 +1,6 @@
 #include "granum/app/case_builder.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -169,19 +168,11 @@ bool is_granule_file(const std::string& path) {
 
 real_t overlap_tolerance_of(const ParticleSourceSpec& s) {
   if (s.kind != SourceKind::file || s.overlap_tolerance_given || !is_granule_file(s.path)) return s.overlap_tolerance;
-  // the header only: '# max_overlap = V' among the leading comment lines (a malformed value is
-  // reported by io::read_granule when the file is imported)
-  std::ifstream in(s.path, std::ios::binary);
-  std::string line;
-  while (std::getline(in, line) && !line.empty() && line[0] == '#') {
-    const auto eq = line.find('=');
-    if (eq == std::string::npos || line.find("max_overlap") == std::string::npos) continue;
-    std::string v = line.substr(eq + 1);
-    v.erase(0, v.find_first_not_of(" \t"));
-    while (!v.empty() && (v.back() == ' ' || v.back() == '\r')) v.pop_back();
-    double m = -1;
-    const auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), m);
-    if (ec == std::errc() && p == v.data() + v.size() && m >= 0) return std::max(1e-6, 1.5 * m);
+  // the file's recorded max_overlap (io::read_granule); a malformed file is reported by the import
+  try {
+    const real_t m = io::read_granule(s.path).max_overlap;
+    if (m >= 0) return std::max<real_t>(1e-6, 1.5 * m);
+  } catch (const InputError&) {
   }
   return 10 * generate::GranuleSpec{}.overlap_bound;  // 0.01: the rule of a granule built in the case
 }
