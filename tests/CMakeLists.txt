@@ -20,6 +20,7 @@ granum_test(unit_bond unit unit/bond_unit_test.cpp)
 granum_test(unit_sphere_wall unit unit/sphere_wall_test.cpp)
 granum_test(unit_granule unit unit/granule_test.cpp)
 granum_test(unit_crush_analysis unit unit/crush_analysis_test.cpp)
+granum_test(unit_phase_times unit unit/phase_times_test.cpp)
 
 
 add_subdirectory(verify)

@@ -155,6 +155,7 @@ int finish(Runner& r, const fs::path& out) {
   }
   std::fprintf(stderr, "granum: done: %zu grains, t = %.6g s, %lld steps; results in %s\n", sim.particles().n_owned(),
                sim.time(), static_cast<long long>(sim.step_count()), out.string().c_str());
+  if (const std::string ph = phase_line(sim, r.timings()); !ph.empty()) std::fprintf(stderr, "  %s\n", ph.c_str());
   return exit_ok;
 }
 

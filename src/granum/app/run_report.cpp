@@ -50,6 +50,22 @@ void motion_json(JsonWriter& j, const MotionSpec& m) {
 
 }  // namespace
 
+std::string phase_line(const sim::Simulation& sim, const RunTimings& t) {
+  const sim::PhaseTimes& ph = sim.phase_times();
+  const double wall = t.segment_wall_seconds;
+  if (wall <= 0 || ph.steps == 0) return {};
+  const auto pct = [&](double x) { return 100 * x / wall; };
+  std::string s =
+      fmt::format("time {:.3g} s: contacts {:.0f} %, walls {:.0f} %", wall, pct(ph.contacts), pct(ph.walls));
+  if (ph.bonds > 0.005 * wall) s += fmt::format(", bonds {:.0f} %", pct(ph.bonds));
+  s += fmt::format(
+      ", neighbour lists {:.0f} % ({} rebuilds), integration {:.0f} %, gather {:.0f} %, outputs and protocol {:.0f} %",
+      pct(ph.neighbor), ph.rebuilds, pct(ph.integration), pct(ph.gather), pct(std::max(0.0, wall - ph.total())));
+  const double n = static_cast<double>(sim.particles().n_owned());
+  s += fmt::format("; {:.3g} grain-steps/s", n * static_cast<double>(t.segment_steps) / wall);
+  return s;
+}
+
 void write_case_json(JsonWriter& j, const CaseConfig& c) {
   j.begin_object("case");
   j.value("path", c.path).value("name", c.name).value("title", c.title);
@@ -321,7 +337,20 @@ std::string run_json(const CaseConfig& c, const BuiltCase& b, const RunnerState&
   j.begin_object("timings").value("wall_seconds", t.wall_seconds).value("segment_wall_seconds", t.segment_wall_seconds);
   j.value("segment_steps", t.segment_steps)
       .value("steps_per_second", t.segment_wall_seconds > 0 ? t.segment_steps / t.segment_wall_seconds : 0.0);
-  j.value("segments", st.segments).end_object();
+  j.value("segments", st.segments);
+  {
+    const sim::PhaseTimes& ph = sim.phase_times();
+    j.begin_object("phases");  // docs/output.md: wall-clock seconds of this process per phase
+    j.value("contacts", ph.contacts).value("walls", ph.walls).value("bonds", ph.bonds);
+    j.value("neighbor", ph.neighbor).value("integration", ph.integration).value("gather", ph.gather);
+    j.value("outside_engine", std::max(0.0, t.segment_wall_seconds - ph.total()));
+    j.value("steps", ph.steps).value("rebuilds", ph.rebuilds);
+    const double n = static_cast<double>(sim.particles().n_owned());
+    j.value("grain_steps_per_second",
+            t.segment_wall_seconds > 0 ? n * static_cast<double>(t.segment_steps) / t.segment_wall_seconds : 0.0);
+    j.end_object();
+  }
+  j.end_object();
   j.begin_object("summary").value("time", sim.time()).value("steps", sim.step_count());
   j.value("kinetic_energy", sim.kinetic_energy()).value("rotational_energy", sim.rotational_energy());
   j.value("contacts", sim.contact_count())

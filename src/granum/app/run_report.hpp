@@ -17,6 +17,11 @@ struct RunTimings {
   std::int64_t segment_steps = 0;
 };
 
+// The last line of a run: where this process's wall-clock time went, phase by phase of the step
+// (sim/phase_times.hpp), and the rest (outputs, the protocol, end checks: outside the engine), with
+// the grain-steps per second of the segment.
+std::string phase_line(const sim::Simulation& sim, const RunTimings& t);
+
 // `time [s],step [-],kinetic_energy [J],...,wall.NAME.fx [N],...,wall.NAME.z [m]`
 std::string series_header(const sim::Simulation& sim);
 

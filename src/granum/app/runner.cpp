@@ -520,11 +520,16 @@ void Runner::periodic_checkpoint() {
   write_run_json("running");
 }
 
-void Runner::write_run_json(const std::string& status, const std::string& message) {
+RunTimings Runner::timings() const {
   RunTimings t;
   t.wall_seconds = st_.wall_seconds + wall_now();
   t.segment_wall_seconds = wall_now();
   t.segment_steps = b_.sim->step_count() - segment_step0_;
+  return t;
+}
+
+void Runner::write_run_json(const std::string& status, const std::string& message) {
+  const RunTimings t = timings();
   auto x = lab_context();
   auto labs = [&](JsonWriter& j) {
     for (const auto& l : labs_) l->summary_json(j, x);

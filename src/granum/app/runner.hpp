@@ -22,6 +22,7 @@
 #include "granum/app/case_config.hpp"
 #include "granum/app/csv_log.hpp"
 #include "granum/app/progress.hpp"
+#include "granum/app/run_report.hpp"
 #include "granum/app/runner_state.hpp"
 #include "granum/io/checkpoint.hpp"
 #include "granum/io/vtk_writer.hpp"
@@ -65,6 +66,8 @@ class Runner {
   std::string missed() const;
   const protocol::LabTest& lab(std::size_t k) const { return *labs_.at(k); }
   const std::filesystem::path& last_checkpoint() const { return last_checkpoint_; }
+  // Wall-clock time of the run so far and of this process, with this process's step count.
+  RunTimings timings() const;
 
  private:
   void begin_stage();

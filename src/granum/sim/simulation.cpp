@@ -72,14 +72,33 @@ void Simulation::prepare() {
 void Simulation::step() {
   if (!prepared_) prepare();
   if (!forces_valid_) compute_forces();
-  update_walls();                             // prescribed or controlled wall motion over [t, t+dt]
-  const real_t moved = first_half();          // half kick, drift, rotate, periodic wrap
-  if (neighbor_update_due(moved)) rebuild();  // neighbour list and rows, history kept by id key
-  pair_forces();                              // particle-particle rows
-  wall_forces();                              // particle-wall rows and wall totals
-  bond_forces(true);                          // parallel-bond rows (not from the Verlet list)
+  const auto t0 = PhaseClock::now();
+  update_walls();  // prescribed or controlled wall motion over [t, t+dt]
+  const auto t1 = PhaseClock::now();
+  const real_t moved = first_half();  // half kick, drift, rotate, periodic wrap
+  const auto t2 = PhaseClock::now();
+  auto t3 = t2;
+  if (neighbor_update_due(moved)) {
+    rebuild();  // neighbour list and rows, history kept by id key
+    t3 = PhaseClock::now();
+    ++times_.rebuilds;
+  }
+  pair_forces();  // particle-particle rows
+  const auto t4 = PhaseClock::now();
+  wall_forces();  // particle-wall rows and wall totals
+  const auto t5 = PhaseClock::now();
+  bond_forces(true);  // parallel-bond rows (not from the Verlet list)
+  const auto t6 = PhaseClock::now();
   gather(true);  // per-grain sums in fixed order, gravity, local damping; then, in the same
                  // pass, second_half: half kick, blow-up checks
+  const auto t7 = PhaseClock::now();
+  times_.walls += seconds_between(t0, t1) + seconds_between(t4, t5);
+  times_.integration += seconds_between(t1, t2);
+  times_.neighbor += seconds_between(t2, t3);
+  times_.contacts += seconds_between(t3, t4);
+  times_.bonds += seconds_between(t5, t6);
+  times_.gather += seconds_between(t6, t7);
+  ++times_.steps;
   time_ += cfg_.dt;
   ++step_;
 }

@@ -9,6 +9,7 @@
 #include "granum/neighbor/neighbor_list.hpp"
 #include "granum/sim/bond_table.hpp"
 #include "granum/sim/contact_table.hpp"
+#include "granum/sim/phase_times.hpp"
 #include "granum/state/material.hpp"
 #include "granum/state/particle_store.hpp"
 #include "granum/walls/wall.hpp"
@@ -112,6 +113,8 @@ class Simulation {
   const WallContacts& wall_contacts() const { return wc_; }
   WallContacts& wall_contacts() { return wc_; }
   const Diagnostics& diagnostics() const { return diag_; }
+  // Wall-clock time of each phase of step() in this process (sim/phase_times.hpp).
+  const PhaseTimes& phase_times() const { return times_; }
 
   // Contact histories keyed by ids, for checkpoints; restore before the first step.
   struct SavedPairHistory {
@@ -174,6 +177,7 @@ class Simulation {
   std::vector<Vec3> x_at_rebuild_;
   std::vector<Vec3> wall_at_rebuild_;
   Diagnostics diag_;
+  PhaseTimes times_;
   real_t skin_ = 0;
   real_t r_min_ = 0;
   real_t time_ = 0;
