@@ -9,7 +9,8 @@
 #  - a sample that is still settling when the plate is seated gets a warning;
 #  - e0 and u at the target from the seated plate gap (series.csv), against run.json;
 #  - no pressure drop flagged in an unloading stage;
-#  - a test that misses its target exits 5 with status "incomplete".
+#  - a test that misses its target exits 5 with status "incomplete";
+#  - seat_speed_factor scales the seat's speed limit.
 # Usage: oedometer_programme_test.sh GRANUM CASE WORK
 set -u
 granum=$1 case=$2 work=$3
@@ -127,4 +128,26 @@ rc=$?
 grep -q "not at rest when the plate is seated" "$work/missed.out" || { echo "FAIL: no warning for a settling sample"; cat "$work/missed.out"; status=1; }
 grep -q "not at rest" "$work/run.out" && { echo "FAIL: the at-rest sample was warned about"; status=1; }
 grep -q '"status": "incomplete"' "$work/missed/run.json" || { echo "FAIL: run.json status is not incomplete"; status=1; }
+# seat_speed_factor = 0.5 halves the seat's speed limit: the plate's top speed in the seat (reached
+# while it approaches the sample) is half that of the first run, which began the seat from the
+# same state
+"$granum" run "$case" --out "$work/half" --quiet --set oedometer.seat_speed_factor=0.5 > "$work/half.out" 2>&1
+rc=$?
+[[ $rc == 0 ]] || { echo "FAIL: seat_speed_factor=0.5 run exited $rc"; cat "$work/half.out"; status=1; }
+/usr/bin/python3 - "$work/run" "$work/half" << 'PY' || status=1
+import csv, json, sys
+def seat_top_speed(d):
+    j = json.load(open(f"{d}/run.json"))
+    s = next(s for s in j["summary"]["stages"] if s["name"] == "seat")
+    rows = list(csv.reader(open(f"{d}/series.csv")))
+    h = {k.split(" [")[0]: i for i, k in enumerate(rows[0])}
+    tz = [(float(r[h["time"]]), float(r[h["wall.top.z"]])) for r in rows[1:]]
+    tz = [p for p in tz if s["t_start"] <= p[0] <= s["t_end"]]
+    return max(abs(b[1] - a[1]) / (b[0] - a[0]) for a, b in zip(tz, tz[1:]) if b[0] > a[0])
+v1, v2 = seat_top_speed(sys.argv[1]), seat_top_speed(sys.argv[2])
+print(f"  seat top speed {v1:.4g} m/s, with seat_speed_factor 0.5: {v2:.4g} m/s")
+if abs(v2 / v1 - 0.5) > 1e-3:
+    print(f"FAIL seat_speed_factor 0.5: top speed {v2} against {v1} at factor 1 (ratio {v2 / v1})")
+    sys.exit(1)
+PY
 exit $status

@@ -182,7 +182,16 @@ double OedometerLab::step_speed(LabContext& x, int k) const {
   const double p = k == 0 ? e_.programme[0].pressure
                           : std::min(e_.programme[static_cast<std::size_t>(k)].pressure,
                                      e_.programme[static_cast<std::size_t>(k - 1)].pressure);
-  return rho > 0 && d > 0 && p > 0 ? 0.5 * e_.inertial_limit * o.height * std::sqrt(p / rho) / d : 0;
+  // The seat's plate first pushes the loose top of the sample into it at tens of pascals, far
+  // below the seating pressure this speed is sized for, and a loose sample then yields in bursts
+  // (stick-slip: p_top and p_bottom rise together to ~1.5 kPa and fall back to the grains' weight
+  // about once per millisecond). How many contacts open depends on how fast the plate drives that:
+  // measured on Sample 1 (examples/oedometer, 1 ms means of the coordination number against its
+  // value at the seat's start): 40 % lower at 4 times this speed, 24 % at it, 12 % at half of it,
+  // 14 % at 0.35 of it (the slower seat is also longer, while the sample settles on its own).
+  // seat_speed_factor slows the seat alone.
+  const double f = k == 0 ? e_.seat_speed_factor : 1;
+  return rho > 0 && d > 0 && p > 0 ? f * 0.5 * e_.inertial_limit * o.height * std::sqrt(p / rho) / d : 0;
 }
 
 void OedometerLab::set_step_servo(LabContext& x, int k, double speed) {

@@ -50,6 +50,7 @@ struct OedometerSpec {
   real_t max_speed = 0;                  // [m/s]; 0: from inertial_limit per step
   real_t servo_alpha = 0.5;              // [-]
   real_t speed_ramp_time = 1e-4;         // [s]
+  real_t seat_speed_factor = 1;          // [-]: the seat's speed limit against the quasi-static one
   std::int64_t check_every = 50;         // [steps]
   std::vector<ProgrammeStep> programme;  // generated: seat, loads, unloads, reloads
   std::string where;
