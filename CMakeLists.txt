@@ -53,6 +53,8 @@ target_compile_definitions(granum_core PUBLIC GRANUM_VERSION="${PROJECT_VERSION}
 add_subdirectory(src/granum/io)
 # The program: case files, stages, runner, outputs, command line (src/granum/app, apps/granum).
 add_subdirectory(src/granum/app)
+# `granum calibrate`: fitting case values to a measured curve (src/granum/calibrate)
+add_subdirectory(src/granum/calibrate)
 add_subdirectory(apps/granum)
 
 if(GRANUM_BUILD_BENCH)

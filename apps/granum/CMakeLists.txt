@@ -1,2 +1,2 @@
 add_executable(granum main.cpp)
-target_link_libraries(granum PRIVATE granum::app CLI11::CLI11)
+target_link_libraries(granum PRIVATE granum::app granum::calibrate CLI11::CLI11)
