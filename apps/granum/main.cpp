@@ -1,4 +1,4 @@
-// The granum command line (docs/cli.md): run, check, restart, plot, keys, --version.
+// The granum command line (docs/cli.md): run, check, restart, calibrate, plot, keys, --version.
 // Parsing only; the subcommands live in granum/app/commands.hpp and return the exit status.
 #include <cstdio>
 #include <string>
@@ -6,6 +6,8 @@
 #include <CLI/CLI.hpp>
 
 #include "granum/app/commands.hpp"
+#include "granum/calibrate/calibrate.hpp"
+#include "granum/calibrate/calibration_file.hpp"
 
 int main(int argc, char** argv) {
   using namespace granum::app;
@@ -45,8 +47,20 @@ int main(int argc, char** argv) {
   restart->add_flag("--accept-changed", a.accept_changed,
                     "continue although the case file or a file it reads changed since the run began");
 
+  granum::calibrate::CalibrateArgs ca;
+  auto* calibrate = app.add_subcommand(
+      "calibrate", "fit case values to a measured curve: runs of the case as separate processes (docs/calibration.md)");
+  calibrate->add_option("CAL", ca.file, "calibration file (TOML)")->required();
+  calibrate->add_option("--out,-o", ca.out, "output folder (default: runs/<calibration file stem>)");
+  calibrate->add_option("--workers,-w", ca.workers, "evaluations at once (default: the file's workers, else 1)")
+      ->check(CLI::Range(1, 1024));
+  calibrate->add_flag("--resume", ca.resume, "continue a stopped calibration in --out from its journal");
+  calibrate->add_flag("--quiet,-q", ca.quiet, "no progress lines");
+
   std::string keys_section;
-  auto* keys = app.add_subcommand("keys", "print the key tables of the case-file sections (docs/case-file.md)");
+  auto* keys = app.add_subcommand(
+      "keys",
+      "print the key tables of the case-file sections (docs/case-file.md; `keys calibration`: docs/calibration.md)");
   keys->add_option("SECTION", keys_section, "one section, e.g. oedometer (default: every table)");
 
   std::string plot_dir;
@@ -70,6 +84,7 @@ int main(int argc, char** argv) {
   if (*check) return cmd_check(a);
   if (*restart) return cmd_restart(a);
   if (*plot) return cmd_plot(plot_dir);
-  if (*keys) return cmd_keys(keys_section);
+  if (*calibrate) return granum::calibrate::cmd_calibrate(ca);
+  if (*keys) return cmd_keys(keys_section, granum::calibrate::calibration_key_tables());
   return exit_input;
 }

@@ -298,12 +298,16 @@ int cmd_restart(const RunArgs& a) {
   });
 }
 
-int cmd_keys(const std::string& section) {
+int cmd_keys(const std::string& section, const std::vector<const KeyTable*>& extra) {
   return guarded([&] {
     std::vector<std::string> names;
     for (const KeyTable* t : all_key_tables()) {
       names.push_back(t->section);
       if (section.empty() || section == t->section || section == t->group) std::printf("%s\n", t->markdown().c_str());
+    }
+    for (const KeyTable* t : extra) {
+      names.push_back(t->section);
+      if (section == t->section || section == t->group) std::printf("%s\n", t->markdown().c_str());
     }
     if (!section.empty() && std::find(names.begin(), names.end(), section) == names.end())
       throw InputError(fmt::format("keys {}: no key table for this section; tables: {}", section, join(names)));

@@ -34,7 +34,10 @@ int cmd_run(const RunArgs& a);
 int cmd_check(const RunArgs& a);
 int cmd_restart(const RunArgs& a);
 // The key tables of `section` (every table when empty) as docs/case-file.md carries them.
-int cmd_keys(const std::string& section);
+// `extra` (the calibration file's, docs/calibration.md) are printed only when named: by their
+// section or their group.
+struct KeyTable;
+int cmd_keys(const std::string& section, const std::vector<const KeyTable*>& extra = {});
 int cmd_plot(const std::string& run_dir);
 
 // The newest checkpoint in a run folder or its checkpoints/ folder (a file is returned as is).
