@@ -235,7 +235,8 @@ void check_case(const CalibrationConfig& c, const fs::path& out) {
   try {
     app::load_case(c.case_path, c.sets);
   } catch (const InputError& e) {
-    throw InputError(fmt::format("{}: set = [...]: the case {} does not accept it: {}", c.path, c.case_path, e.what()));
+    throw InputError(
+        fmt::format("{}: set = [...]: the case {} does not accept it: {}", c.case_where, c.case_path, e.what()));
   }
   for (std::size_t i = 0; i < c.parameters.size(); ++i) {
     const Parameter& p = c.parameters[i];
@@ -276,7 +277,7 @@ void check_case(const CalibrationConfig& c, const fs::path& out) {
   const ProcessResult p = run_process(argv, log.string(), 600, &g_stop);
   if (p.exit_code != 0)
     throw InputError(fmt::format("{}: case = \"{}\": the case does not check (granum check exited with {}; {}):\n{}",
-                                 c.path, c.case_path, p.exit_code, log.string(), tail(slurp(log), 6)));
+                                 c.case_where, c.case_path, p.exit_code, log.string(), tail(slurp(log), 6)));
 }
 
 void prepare(const CalibrationConfig& c, const fs::path& out, bool quiet) {

@@ -270,6 +270,7 @@ CalibrationConfig parse_calibration(const std::string& text, const std::string& 
   for (const char* s : {"simulated", "measured", "parameter", "feature", "optimiser"}) allowed.emplace_back(s);
   const TableReader top(root, "", std::vector<const KeyTable*>{&top_keys()}, allowed);
   c.case_path = resolve(path, top.string("case"));
+  c.case_where = app::where(top.node("case")->source());
   if (!fs::is_regular_file(c.case_path))
     top.fail("case", fmt::format("no such case file ({}); expected a case file relative to the calibration file's "
                                  "folder",

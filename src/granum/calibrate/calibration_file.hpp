@@ -66,6 +66,7 @@ struct CalibrationConfig {
   std::string path;               // the calibration file
   std::string text;               // its contents (hashed into the journal)
   std::string case_path;          // resolved against the calibration file's folder
+  std::string case_where;         // FILE:LINE:COLUMN of `case`
   std::vector<std::string> sets;  // fixed --set of every evaluation
   std::vector<int> accept_exit{0, 5};
   double timeout = 600;  // s per evaluation

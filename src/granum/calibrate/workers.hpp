@@ -1,5 +1,6 @@
 // One evaluation as a separate process: `granum run CASE --set ... --out DIR -q --threads 1`,
-// started with posix_spawn from this program's own executable (/proc/self/exe), its stdout and
+// started with fork/exec from this program's own executable (/proc/self/exe; killed with
+// the calibration through PR_SET_PDEATHSIG), its stdout and
 // stderr into DIR/log.txt, waited for with waitpid and killed (SIGKILL) past its timeout. A crash,
 // a blow-up or a timeout is a result, never an exception: the caller records it as failed.
 // Callers on several threads run several at once; `Slots` bounds how many.
