@@ -9,8 +9,11 @@
 #include <string>
 
 #include "granum/calibrate/calibration_file.hpp"
+#include "granum/calibrate/journal.hpp"
+#include "granum/calibrate/json_path.hpp"
 #include "granum/calibrate/measured_curve.hpp"
 #include "granum/calibrate/objective.hpp"
+#include "granum/calibrate/optimiser.hpp"
 #include "granum/core/error.hpp"
 
 namespace fs = std::filesystem;
@@ -218,4 +221,132 @@ TEST(Objective, KnownAnswers) {
   t.measured = mean_and_band({line(1, -0.05), line(1, 0.05)}, {"a", "b"});
   EXPECT_TRUE(evaluate_objective(c, t, line(1, 0.04), {}).within_band);
   EXPECT_FALSE(evaluate_objective(c, t, line(1, 0.06), {}).within_band);
+}
+
+TEST(Journal, RecordsReadBackBitForBit) {
+  Record r;
+  r.index = 12;
+  r.stage = "local";
+  r.u = {0.1, 1.0 / 3.0, std::nextafter(0.5, 1.0)};
+  r.exit_code = 5;
+  r.terms.ok = true;
+  r.terms.objective = 1e-7 / 3;
+  r.terms.nrms = 0.123456789012345678;
+  r.terms.coverage = 1;
+  r.terms.within_band = true;
+  r.terms.features = {3.14159, NAN};
+  r.terms.errors = {-0.25, NAN};
+  r.terms.failure = "a reason, with spaces";
+  r.wall_seconds = 1.5;
+  const auto q = parse_record(format_record(r));
+  ASSERT_TRUE(q);
+  EXPECT_EQ(q->index, 12);
+  EXPECT_EQ(q->stage, "local");
+  ASSERT_EQ(q->u.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(q->u[k], r.u[k]);  // exact: %a
+  EXPECT_EQ(q->terms.objective, r.terms.objective);
+  EXPECT_EQ(q->terms.nrms, r.terms.nrms);
+  EXPECT_TRUE(q->terms.ok && q->terms.within_band);
+  EXPECT_EQ(q->terms.features[0], 3.14159);
+  EXPECT_TRUE(std::isnan(q->terms.features[1]));
+  EXPECT_EQ(q->terms.failure, "a reason, with spaces");
+  EXPECT_FALSE(parse_record("garbage"));
+  EXPECT_FALSE(parse_record("0003 stage=global exit=5"));  // cut short
+}
+
+TEST(Journal, ReplayTornLineAndOtherInputs) {
+  const std::string path = (work() / "journal.txt").string();
+  fs::remove(path);
+  Record a;
+  a.stage = "global";
+  a.u = {0.25, 0.75};
+  a.terms.ok = true;
+  a.terms.objective = 0.5;
+  {
+    Journal j(path, "h1", false);
+    for (int k = 0; k < 3; ++k) {
+      a.index = k;
+      a.u[0] = 0.25 + k;
+      j.append(a);
+    }
+  }
+  // a kill inside a write: half a line at the end
+  std::ofstream(path, std::ios::app) << "0003 stage=glo";
+  // without --resume: refused
+  EXPECT_THROW(Journal(path, "h1", false), granum::InputError);
+  // another input: refused, naming both hashes
+  try {
+    Journal j(path, "h2", true);
+    ADD_FAILURE() << "other inputs accepted";
+  } catch (const granum::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("written for other inputs"), std::string::npos) << e.what();
+  }
+  {
+    Journal j(path, "h1", true);
+    EXPECT_EQ(j.replayed(), 3u);
+    const auto r = j.find(1, {1.25, 0.75});
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->terms.objective, 0.5);
+    EXPECT_FALSE(j.find(3, {3.25, 0.75}));  // the torn line is not an evaluation
+    // the same index at another point: not this calibration's journal
+    EXPECT_THROW(j.find(1, {1.25, std::nextafter(0.75, 1.0)}), granum::InputError);
+    a.index = 3;
+    a.u[0] = 3.25;
+    j.append(a);
+  }
+  // the torn line was dropped before appending: every line reads back
+  Journal j(path, "h1", true);
+  EXPECT_EQ(j.replayed(), 4u);
+  EXPECT_TRUE(j.find(3, {3.25, 0.75}));
+}
+
+TEST(JsonPath, NumbersByDottedPath) {
+  const std::string t =
+      R"({"status": "completed", "crush": {"hertz_fit": {"ok": true, "e_eff": 2.1e8}, "f_b": null},
+          "steps": [{"e": 1}, {"e": 2.5, "s": "x"}], "n": -3})";
+  EXPECT_EQ(json_number(t, "crush.hertz_fit.e_eff"), 2.1e8);
+  EXPECT_EQ(json_number(t, "steps[1].e"), 2.5);
+  EXPECT_EQ(json_number(t, "n"), -3);
+  EXPECT_FALSE(json_number(t, "crush.f_b"));           // null
+  EXPECT_FALSE(json_number(t, "status"));              // a string
+  EXPECT_FALSE(json_number(t, "steps[2].e"));          // no such element
+  EXPECT_FALSE(json_number(t, "crush.hertz"));         // no such key
+  EXPECT_FALSE(json_number("{\"a\": [1, 2", "a[0]"));  // truncated JSON
+}
+
+TEST(Optimiser, HaltonPointsAreSeededAndSpread) {
+  // the same seed gives the same points; another seed another shift; every point in [0, 1)
+  EXPECT_EQ(halton_point(5, 3, 1), halton_point(5, 3, 1));
+  EXPECT_NE(halton_point(5, 3, 1), halton_point(5, 3, 2));
+  // a shifted low-discrepancy set: 64 points in 1D put exactly 16 in each quarter of [0, 1)
+  // (the base-2 radical inverse of 1..64 fills the 64 cells of width 1/64 once; a shift rotates them)
+  int q[4] = {0, 0, 0, 0};
+  for (int k = 0; k < 64; ++k) {
+    const double u = halton_point(static_cast<std::uint64_t>(k), 1, 7)[0];
+    ASSERT_TRUE(u >= 0 && u < 1);
+    ++q[static_cast<int>(u * 4)];
+  }
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(q[k], 16);
+}
+
+TEST(Optimiser, LocalSearchFindsAQuadraticsMinimum) {
+  // J = (u0 - 0.3)^2 + 10 (u1 - 0.7)^2 from (0.5, 0.5): BOBYQA within 1e-3 of (0.3, 0.7)
+  int calls = 0;
+  const UnitObjective f = [&](const std::vector<double>& u) -> std::optional<double> {
+    ++calls;
+    return (u[0] - 0.3) * (u[0] - 0.3) + 10 * (u[1] - 0.7) * (u[1] - 0.7);
+  };
+  const LocalResult r = local_search("bobyqa", {0.5, 0.5}, 0.44, 60, 1e-6, 0.1, f);
+  EXPECT_NEAR(r.u[0], 0.3, 1e-3);
+  EXPECT_NEAR(r.u[1], 0.7, 1e-3);
+  EXPECT_LE(calls, 60);
+  // one parameter: Nelder-Mead; the budget is kept
+  calls = 0;
+  const UnitObjective g = [&](const std::vector<double>& u) -> std::optional<double> {
+    ++calls;
+    return (u[0] - 0.9) * (u[0] - 0.9);
+  };
+  const LocalResult s = local_search("bobyqa", {0.2}, 0.49, 15, 1e-8, 0.1, g);
+  EXPECT_LE(calls, 15);
+  EXPECT_LT(s.objective, 0.49);
 }
