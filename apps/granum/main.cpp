@@ -56,6 +56,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
   calibrate->add_flag("--resume", ca.resume, "continue a stopped calibration in --out from its journal");
   calibrate->add_flag("--quiet,-q", ca.quiet, "no progress lines");
+  calibrate->add_flag("--check", ca.check,
+                      "validate the calibration file, the measured curves, the parameter keys and the case; run nothing");
 
   std::string keys_section;
   auto* keys = app.add_subcommand(

@@ -14,3 +14,9 @@ foreach(mode recovery resume failed)
 endforeach()
 set_tests_properties(calibrate_recovery PROPERTIES LABELS verify ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 180)
 set_tests_properties(calibrate_resume calibrate_failed PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 180)
+
+# docs/calibration.md carries the calibration file's key tables as `granum keys calibration` prints them
+add_test(NAME calibrate_docs_keys
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/program/docs_keys_test.sh $<TARGET_FILE:granum>
+                 ${PROJECT_SOURCE_DIR}/docs/calibration.md calibration)
+set_tests_properties(calibrate_docs_keys PROPERTIES LABELS unit)

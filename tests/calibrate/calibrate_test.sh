@@ -152,7 +152,7 @@ PY
   sed 's/simulation.max_overlap/material.grain.youngs_modulusx/' blow.toml > unknown.toml
   "$granum" calibrate unknown.toml --out unknown -q > unknown.log 2>&1
   rc=$?
-  [[ $rc -eq 2 ]] && grep -q "unknown.toml:9:1: parameter\[0\].key = \"material.grain.youngs_modulusx\": not a key the case" unknown.log ||
+  [[ $rc -eq 2 ]] && grep -q "unknown.toml:9:1: parameter\[1\].key = \"material.grain.youngs_modulusx\": not a key the case" unknown.log ||
     { cat unknown.log; fail "unknown key: exit $rc"; }
   # the sphere half inside the bottom plate: parses, but `granum check` refuses it
   sed 's/^case = .*/case = "inside.toml"/' blow.toml > inside.toml.cal

@@ -90,14 +90,14 @@ TEST(CalibrationFile, ReadsAValidFile) {
 TEST(CalibrationFile, InvertedBounds) {
   const std::string e = error_of(cal_text("[[parameter]]\nkey = \"material.grain.friction\"\nmin = 0.5\nmax = 0.1\n"));
   EXPECT_NE(e.find("cal.toml:12:7"), std::string::npos) << e;
-  EXPECT_NE(e.find("parameter[0].max"), std::string::npos) << e;
+  EXPECT_NE(e.find("parameter[1].max"), std::string::npos) << e;
   EXPECT_NE(e.find("inverted"), std::string::npos) << e;
 }
 
 TEST(CalibrationFile, NonPositiveLogBounds) {
   const std::string e =
       error_of(cal_text("[[parameter]]\nkey = \"material.grain.friction\"\nmin = 0\nmax = 1\nscale = \"log\"\n"));
-  EXPECT_NE(e.find("parameter[0].min"), std::string::npos) << e;
+  EXPECT_NE(e.find("parameter[1].min"), std::string::npos) << e;
   EXPECT_NE(e.find("positive bounds"), std::string::npos) << e;
 }
 
@@ -106,7 +106,7 @@ TEST(CalibrationFile, UnknownKeyInTheFileAndBadScale) {
   EXPECT_NE(e.find("optimiser.global_pionts"), std::string::npos) << e;
   EXPECT_NE(e.find("did you mean"), std::string::npos) << e;
   e = error_of(cal_text("[[parameter]]\nkey = \"material.grain.friction\"\nmin = 0\nmax = 1\nscale = \"lin\"\n"));
-  EXPECT_NE(e.find("parameter[0].scale"), std::string::npos) << e;
+  EXPECT_NE(e.find("parameter[1].scale"), std::string::npos) << e;
 }
 
 TEST(CalibrationFile, MissingCaseAndNothingToFit) {

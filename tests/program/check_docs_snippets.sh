@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Every ```toml snippet in docs/ and every examples/**/*.toml passes `granum check` (exit 0).
+# Every ```toml snippet in docs/ and every examples/**/*.toml passes `granum check` (exit 0; a
+# *.calibration.toml: `granum calibrate --check`).
 # A snippet is a complete case unless its first line is `# fragment: ...`; a fragment is appended
 # to the harness below (a minimal valid case with the materials sand, glass and steel) and the
 # whole is checked. Usage: check_docs_snippets.sh GRANUM_BINARY SOURCE_DIR WORK_DIR
@@ -74,7 +75,10 @@ for f in "$work"/*.toml; do
 done
 while IFS= read -r f; do
   n=$((n + 1))
-  out=$(timeout 120 "$granum" check "$f" 2>&1) || { echo "FAIL $f:"; echo "$out" | tail -n 5; fail=1; }
+  # a calibration file (docs/calibration.md) is validated by `granum calibrate --check`
+  verb=(check)
+  [[ $f == *.calibration.toml ]] && verb=(calibrate --check)
+  out=$(timeout 120 "$granum" "${verb[@]}" "$f" 2>&1) || { echo "FAIL $f:"; echo "$out" | tail -n 5; fail=1; }
 done < <(find "$src/examples" -name '*.toml' | sort)
 echo "$n snippets and examples checked"
 [[ $n -gt 0 ]] || exit 1

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # docs/case-file.md carries every key table exactly as `granum keys` prints it (key_table.hpp).
-# Usage: docs_keys_test.sh GRANUM DOCS_CASE_FILE_MD
+# Usage: docs_keys_test.sh GRANUM DOCS_PAGE_MD [SECTION]   (SECTION: `granum keys SECTION`, e.g.
+# calibration for docs/calibration.md; default every case-file table)
 set -u
-granum=$1 doc=$2
-"$granum" keys > /tmp/granum_keys.$$ || { echo "FAIL: granum keys"; exit 1; }
+granum=$1 doc=$2 section=${3:-}
+"$granum" keys $section > /tmp/granum_keys.$$ || { echo "FAIL: granum keys"; exit 1; }
 /usr/bin/python3 - /tmp/granum_keys.$$ "$doc" << 'PY'
 import re, sys
 gen, doc = open(sys.argv[1]).read(), open(sys.argv[2]).read()
@@ -11,7 +12,7 @@ blocks = re.findall(r"(<!-- keys:(\w+) .*?<!-- /keys:\2 -->\n)", gen, re.S)
 fail = 0
 for text, name in blocks:
     if text not in doc:
-        print(f"FAIL: docs/case-file.md does not carry the current key table of [{name}]; paste `granum keys {name}`")
+        print(f"FAIL: {sys.argv[2]} does not carry the current key table of [{name}]; paste `granum keys {name}`")
         fail = 1
 print(f"{len(blocks)} key tables checked")
 sys.exit(fail if blocks else 1)

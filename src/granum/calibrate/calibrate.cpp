@@ -13,6 +13,8 @@
 #include <sstream>
 #include <thread>
 
+#include <unistd.h>
+
 #include <fmt/format.h>
 
 #include "granum/app/case_parser.hpp"
@@ -231,7 +233,7 @@ class Calibration {
 
 // The case must accept every fixed --set and every parameter key (each checked alone, so the
 // message names the parameter), and `granum check` must pass at the middle of the box.
-void check_case(const CalibrationConfig& c, const fs::path& out) {
+void check_case(const CalibrationConfig& c, const fs::path& log, bool run_check = true) {
   try {
     app::load_case(c.case_path, c.sets);
   } catch (const InputError& e) {
@@ -248,7 +250,7 @@ void check_case(const CalibrationConfig& c, const fs::path& out) {
       throw InputError(
           fmt::format("{}: parameter[{}].key = \"{}\": not a key the case {} accepts: {}; expected a "
                       "numeric case-file key as --set names it",
-                      p.where, i, p.key, c.case_path, e.what()));
+                      p.where, i + 1, p.key, c.case_path, e.what()));
     }
     for (double u : {0.0, 1.0}) {
       std::vector<std::string> b = c.sets;
@@ -259,10 +261,11 @@ void check_case(const CalibrationConfig& c, const fs::path& out) {
         throw InputError(
             fmt::format("{}: parameter[{}] bound {:g}: the case refuses it: {}; expected bounds inside "
                         "the key's range",
-                        p.where, i, p.value(u), e.what()));
+                        p.where, i + 1, p.value(u), e.what()));
       }
     }
   }
+  if (!run_check) return;
   std::vector<std::string> argv{self_executable(), "check", c.case_path};
   std::vector<double> mid(c.parameters.size(), 0.5);
   for (std::size_t i = 0; i < c.parameters.size(); ++i) {
@@ -273,7 +276,6 @@ void check_case(const CalibrationConfig& c, const fs::path& out) {
     argv.push_back("--set");
     argv.push_back(s);
   }
-  const fs::path log = out / "check.log";
   const ProcessResult p = run_process(argv, log.string(), 600, &g_stop);
   if (p.exit_code != 0)
     throw InputError(fmt::format("{}: case = \"{}\": the case does not check (granum check exited with {}; {}):\n{}",
@@ -297,6 +299,19 @@ void prepare(const CalibrationConfig& c, const fs::path& out, bool quiet) {
 int run(const CalibrateArgs& a) {
   const CalibrationConfig c = load_calibration(a.file);
   const Target t = make_target(c);
+  if (a.check) {
+    // the case's `granum check` needs what a prepare case makes: without one it runs here
+    const fs::path log = fs::temp_directory_path() / fmt::format("granum_calibrate_check_{}.log", ::getpid());
+    check_case(c, log, c.prepare.empty());
+    std::error_code ec;
+    fs::remove(log, ec);
+    std::printf("%s: %zu parameters, %zu features, %s; the case %s\n", a.file.c_str(), c.parameters.size(),
+                c.features.size(),
+                t.measured ? fmt::format("measured: {} repeats, {} points", t.measured->repeats, t.measured->x.size()).c_str()
+                           : "no measured curve",
+                c.prepare.empty() ? "checks" : "accepts every key (granum check of the case needs the prepare run)");
+    return app::exit_ok;
+  }
   const fs::path out = !a.out.empty() ? fs::path(a.out) : fs::path("runs") / fs::path(a.file).stem();
   if (!a.resume && fs::exists(out / "journal.txt"))
     throw InputError(
@@ -308,7 +323,7 @@ int run(const CalibrateArgs& a) {
   for (const auto& f : c.measured.files) inputs.push_back(slurp(f));
   const std::string hash = input_hash(inputs);
   prepare(c, out, a.quiet);
-  check_case(c, out);
+  check_case(c, out / "check.log");
   Journal journal((out / "journal.txt").string(), hash, a.resume);
   const int workers = a.workers > 0 ? a.workers : c.workers;
   Calibration cal(c, t, out, journal, workers, a.quiet);

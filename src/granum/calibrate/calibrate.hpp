@@ -12,6 +12,7 @@ struct CalibrateArgs {
   int workers = 0;  // 0: the file's
   bool resume = false;
   bool quiet = false;
+  bool check = false;  // validate only: the file, the measured curves, the keys and the case
 };
 
 int cmd_calibrate(const CalibrateArgs& a);

@@ -325,7 +325,7 @@ CalibrationConfig parse_calibration(const std::string& text, const std::string& 
   };
   if (const toml::array* ps = list("parameter")) {
     for (std::size_t k = 0; k < ps->size(); ++k) {
-      const TableReader r(*ps->get(k)->as_table(), fmt::format("parameter[{}]", k),
+      const TableReader r(*ps->get(k)->as_table(), fmt::format("parameter[{}]", k + 1),
                           std::vector<const KeyTable*>{&parameter_keys()});
       Parameter p;
       p.where = r.here();
@@ -349,7 +349,7 @@ CalibrationConfig parse_calibration(const std::string& text, const std::string& 
 
   if (const toml::array* fs_ = list("feature")) {
     for (std::size_t k = 0; k < fs_->size(); ++k) {
-      const TableReader r(*fs_->get(k)->as_table(), fmt::format("feature[{}]", k),
+      const TableReader r(*fs_->get(k)->as_table(), fmt::format("feature[{}]", k + 1),
                           std::vector<const KeyTable*>{&feature_keys()});
       Feature f;
       f.where = r.here();
