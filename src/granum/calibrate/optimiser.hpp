@@ -1,6 +1,6 @@
 // The optimiser's two stages in unit space u in [0, 1]^P (docs/calibration.md, "Optimiser"):
 //  - global: a Halton sequence (bases 2, 3, 5, ...) with a Cranley-Patterson random shift drawn
-//    from the seed (Owen (1998)-style randomisation of a low-discrepancy set: Cranley & Patterson
+//    from the seed (a randomised low-discrepancy set: Cranley & Patterson
 //    (1976), "Randomization of number theoretic methods for multiple integration", SIAM J. Numer.
 //    Anal. 13), evaluated N at a time;
 //  - local: NLopt's LN_BOBYQA (Powell (2009), "The BOBYQA algorithm for bound constrained
