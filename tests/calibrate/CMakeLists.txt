@@ -20,3 +20,9 @@ add_test(NAME calibrate_docs_keys
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/program/docs_keys_test.sh $<TARGET_FILE:granum>
                  ${PROJECT_SOURCE_DIR}/docs/calibration.md calibration)
 set_tests_properties(calibrate_docs_keys PROPERTIES LABELS unit)
+
+# recovery on a 300-primary bonded granule built once by `prepare` (about 4 min on 2 cores)
+add_test(NAME calibrate_granule
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_granule_test.sh $<TARGET_FILE:granum>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/cases ${CMAKE_CURRENT_BINARY_DIR}/granule_work)
+set_tests_properties(calibrate_granule PROPERTIES LABELS validate ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 900)
