@@ -5,7 +5,8 @@
 #    E range of the evaluations inside the band) within [2.15e8, 2.45e8] and holding the best, the
 #    peak force within 1 % of the mean repeat's, friction not identifiable, E identifiable;
 #  resume: SIGKILL after 10 evaluations, --resume: the journal (sorted by index), evaluations.csv
-#    and calibration.json equal a straight run's but for wall times; without --resume: refused;
+#    and calibration.json equal a straight run's but for wall times; the same after SIGINT (exit 4);
+#    without --resume, or with changed inputs: refused;
 #  failed: a max_overlap that blows some runs up (exit 3): recorded as failed, the calibration
 #    finishes; a timeout for every run: exit 5; an unknown parameter key, a case that does not
 #    check: exit 2 naming the calibration file's line.
@@ -105,6 +106,22 @@ resume)
   strip straight > a.txt
   strip killed > b.txt
   diff a.txt b.txt > d.txt || { head -20 d.txt; fail "resumed calibration differs from the straight one"; }
+  # Ctrl-C (SIGINT): running evaluations killed, the report written, exit 4; --resume finishes it
+  "$granum" calibrate hertz_recovery.toml --out int --workers 2 -q > int.log 2>&1 &
+  pid=$!
+  for _ in $(seq 1 600); do
+    (($(wc -l < int/journal.txt 2> /dev/null || echo 1) > 4)) && break
+    sleep 0.05
+  done
+  kill -INT $pid
+  wait $pid
+  rc=$?
+  [[ $rc -eq 4 ]] && grep -q "continue with: granum calibrate hertz_recovery.toml --out int --resume" int.log ||
+    { cat int.log; fail "SIGINT: exit $rc, expected 4"; }
+  grep -q '"status": "interrupted"' int/calibration.json || fail "SIGINT: calibration.json not interrupted"
+  "$granum" calibrate hertz_recovery.toml --out int --workers 2 --resume -q > int2.log 2>&1 || fail "resume after SIGINT"
+  strip int > c.txt
+  diff a.txt c.txt > d2.txt || { head -20 d2.txt; fail "resumed after SIGINT differs from the straight run"; }
   # another input: refused
   sed -i 's/global_points = 8/global_points = 9/' hertz_recovery.toml
   "$granum" calibrate hertz_recovery.toml --out killed --resume > other.log 2>&1
