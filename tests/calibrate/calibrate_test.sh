@@ -8,7 +8,7 @@
 #    and calibration.json equal a straight run's but for wall times; the same after SIGINT (exit 4);
 #    without --resume, or with changed inputs: refused;
 #  failed: a max_overlap that blows some runs up (exit 3): recorded as failed, the calibration
-#    finishes; a timeout for every run: exit 5; an unknown parameter key, a case that does not
+#    finishes; a timeout for every run: exit 5; the wall-time budget stops it; an unknown parameter key, a case that does not
 #    check: exit 2 naming the calibration file's line.
 # Usage: calibrate_test.sh GRANUM CASES_DIR WORK_DIR MODE (recovery | resume | failed)
 set -u
@@ -166,6 +166,12 @@ PY
   rc=$?
   [[ $rc -eq 5 ]] || { cat timeout.log; fail "all timed out: exit $rc, expected 5"; }
   grep -q "^0,global,timeout,124," timeout/evaluations.csv || fail "no timeout row"
+  # the wall-time budget: no evaluation starts after it; the report says so
+  sed 's/^local = "none"/local = "none"\nmax_wall_time = 0.3/; s/global_points = 6/global_points = 40/' blow.toml > budget.toml
+  "$granum" calibrate budget.toml --out budget -q > budget.log 2>&1 || { cat budget.log; fail "budget: exit $?"; }
+  grep -q '"status": "wall_time_budget"' budget/calibration.json || fail "budget: status"
+  nb=$(($(wc -l < budget/evaluations.csv) - 1))
+  ((nb >= 1 && nb < 40)) || fail "budget: $nb evaluations, expected fewer than 40"
   sed 's/simulation.max_overlap/material.grain.youngs_modulusx/' blow.toml > unknown.toml
   "$granum" calibrate unknown.toml --out unknown -q > unknown.log 2>&1
   rc=$?
