@@ -95,6 +95,8 @@ LocalResult local_search(const std::string& algorithm, const std::vector<double>
     const nlopt::result res = opt.optimize(x, fx);
     r.stop = res == nlopt::XTOL_REACHED      ? "xtol"
              : res == nlopt::MAXEVAL_REACHED ? "max_evaluations"
+             : res == nlopt::FTOL_REACHED    ? "ftol"
+             : res == nlopt::SUCCESS         ? "converged"
                                              : "nlopt result " + std::to_string(res);
   } catch (const nlopt::forced_stop&) {
     r.stop = c.calls >= c.max_calls ? "max_evaluations" : "stopped";
