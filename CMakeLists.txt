@@ -15,6 +15,19 @@ find_package(OpenMP REQUIRED)
 find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
+# The Python module granum._core (python/, docs/python.md): on when pybind11 (Debian's pybind11-dev)
+# and the headers of /usr/bin/python3 are found; the C++ build does not need them.
+set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for")
+find_package(Python3 QUIET COMPONENTS Interpreter Development.Module)
+if(Python3_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+if(Python3_FOUND AND pybind11_FOUND)
+  set(granum_python_default ON)
+else()
+  set(granum_python_default OFF)
+endif()
+option(GRANUM_PYTHON "Build the Python module granum._core (needs pybind11-dev)" ${granum_python_default})
 
 # Reproducible floating point (ARCHITECTURE.md): no contraction into FMA, never -ffast-math.
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
@@ -54,6 +67,12 @@ add_subdirectory(src/granum/io)
 # The program: case files, stages, runner, outputs, command line (src/granum/app, apps/granum).
 add_subdirectory(src/granum/app)
 add_subdirectory(apps/granum)
+if(GRANUM_PYTHON)
+  # the libraries go into a shared module too; the program links the same objects, so a run from
+  # Python and from the command line execute the same code
+  set_target_properties(granum_core granum_io granum_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  add_subdirectory(python)
+endif()
 
 if(GRANUM_BUILD_BENCH)
   add_subdirectory(bench)

@@ -439,6 +439,18 @@ CaseConfig parse_case(const std::string& text, const std::string& path, const st
   }
 }
 
+toml::table case_tree(const std::string& text, const std::string& path, const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}:{}: the case file is not valid TOML: {}", path, e.source().begin.line,
+                                 e.source().begin.column, e.description()));
+  }
+  for (const auto& ov : overrides) apply_override(root, ov);
+  return root;
+}
+
 CaseConfig load_case(const std::string& path, const std::vector<std::string>& overrides) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))

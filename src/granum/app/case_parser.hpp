@@ -21,6 +21,9 @@ CaseConfig load_case(const std::string& path, const std::vector<std::string>& ov
 // The same from text already read (restart: the case text stored in the checkpoint).
 CaseConfig parse_case(const std::string& text, const std::string& path, const std::vector<std::string>& overrides = {});
 
+// The TOML tree of a case with its overrides applied, not validated (granum.Case.to_toml()).
+toml::table case_tree(const std::string& text, const std::string& path, const std::vector<std::string>& overrides);
+
 // Names a wall spec contributes to the simulation, in order (a box gives NAME_xlo ... NAME_zhi,
 // less the open faces).
 std::vector<std::string> wall_names(const WallSpec& w);

@@ -20,6 +20,7 @@
 #include <cstdio>
 
 #include <fmt/format.h>
+#include <fmt/printf.h>
 #include <omp.h>
 
 #include "granum/app/check_command.hpp"
@@ -136,26 +137,27 @@ double calibration_cost(const CaseConfig& c, const BuiltCase& b, bool bonded) {
 
 }  // namespace
 
-int check_case(const CaseConfig& c, BuiltCase& b) {
+std::string check_report(const CaseConfig& c, BuiltCase& b) {
+  std::string o;
   sim::Simulation& sim = *b.sim;
   real_t mass = 0;
   for (std::size_t k = 0; k < sim.particles().n_owned(); ++k) mass += sim.particles().mass[k];
-  std::printf("case:            %s%s\n", c.path.c_str(), c.title.empty() ? "" : (" (" + c.title + ")").c_str());
-  std::printf("grains:          %zu at the start, %lld over all sources\n", sim.particles().n_owned(),
+  o += fmt::sprintf("case:            %s%s\n", c.path.c_str(), c.title.empty() ? "" : (" (" + c.title + ")").c_str());
+  o += fmt::sprintf("grains:          %zu at the start, %lld over all sources\n", sim.particles().n_owned(),
               static_cast<long long>(b.planned_particles));
-  std::printf("total mass:      %.6g kg (at the start)\n", mass);
+  o += fmt::sprintf("total mass:      %.6g kg (at the start)\n", mass);
   for (const auto& s : c.sources)
     if (s.kind == SourceKind::granule)
-      std::printf("granule:         %s: D = %.6g m, porosity %.4g, %s primaries; built by `granum run`, not by check\n",
+      o += fmt::sprintf("granule:         %s: D = %.6g m, porosity %.4g, %s primaries; built by `granum run`, not by check\n",
                   s.where.c_str(), s.granule.diameter, s.granule.porosity,
                   s.granule.count > 0 ? std::to_string(s.granule.count).c_str() : "drawn");
-  std::printf("materials:       %d; walls: %zu; contact law: %s (normal %s, damping %s, tangential %s, rolling %s)\n",
+  o += fmt::sprintf("materials:       %d; walls: %zu; contact law: %s (normal %s, damping %s, tangential %s, rolling %s)\n",
               sim.materials().size(), sim.walls().size(), c.preset.c_str(), contact::to_string(c.law.normal).c_str(),
               contact::to_string(c.law.damping).c_str(), contact::to_string(c.law.tangential).c_str(),
               contact::to_string(c.law.rolling).c_str());
-  for (const auto& line : pair_table_text(pair_table(c, sim))) std::printf("  %s\n", line.c_str());
-  std::printf("Rayleigh step:   %.6g s (smallest grain)\n", b.dt_rayleigh);
-  std::printf("time step:       %.6g s = %.3g dt_Rayleigh\n", b.dt, b.dt / b.dt_rayleigh);
+  for (const auto& line : pair_table_text(pair_table(c, sim))) o += fmt::sprintf("  %s\n", line.c_str());
+  o += fmt::sprintf("Rayleigh step:   %.6g s (smallest grain)\n", b.dt_rayleigh);
+  o += fmt::sprintf("time step:       %.6g s = %.3g dt_Rayleigh\n", b.dt, b.dt / b.dt_rayleigh);
   // steps: `expected` to each stage's end (a lab test's: to the point it states), `bound` the
   // sum of the bounds (-1 once a stage has none)
   double steps = 0, bound = 0;
@@ -183,11 +185,11 @@ int check_case(const CaseConfig& c, BuiltCase& b) {
       steps += n;
     bound = bound < 0 || n_max < 0 ? -1 : bound + n_max;
     upper = upper || bounded;
-    std::printf("stage %zu:         %s%s ends %s; %s\n", k + 1, s.name.c_str(),
+    o += fmt::sprintf("stage %zu:         %s%s ends %s; %s\n", k + 1, s.name.c_str(),
                 s.kind.empty() ? "" : (" [" + s.kind + "]").c_str(), describe_end(s).c_str(), text.c_str());
   }
-  for (const auto& l : c.lab_tests) std::printf("%s", l->check_text().c_str());
-  for (const auto& w : b.warnings) std::printf("warning:         %s\n", w.c_str());
+  for (const auto& l : c.lab_tests) o += fmt::sprintf("%s", l->check_text().c_str());
+  for (const auto& w : b.warnings) o += fmt::sprintf("warning:         %s\n", w.c_str());
   // trial steps on the initial grains (they also catch an immediate blow-up); a calibration block
   // when grains are still to come (a pour, a granule)
   const bool later = b.planned_particles > static_cast<std::int64_t>(sim.particles().n_owned());
@@ -198,14 +200,14 @@ int check_case(const CaseConfig& c, BuiltCase& b) {
   const char* qual = open_ended ? "at least " : (lab_expected ? "about " : (upper ? "at most " : ""));
   const std::string bound_text =
       lab_expected && !open_ended && bound > steps ? fmt::format(" (at most {:.0f})", bound) : std::string();
-  std::printf("estimated steps: %s%.0f%s\n", qual, steps, bound_text.c_str());
+  o += fmt::sprintf("estimated steps: %s%.0f%s\n", qual, steps, bound_text.c_str());
   if (cost > 0) {
     std::string source = later ? "calibration block of 512 grains" : "measured on the first grains";
     if (c.bonds) source += ", bonded";
     if (later && b.planned_particles > 0 &&
         std::any_of(c.sources.begin(), c.sources.end(), [](const auto& s) { return s.pour; }))
       source += "; the pour counted at its full grain count";
-    std::printf("estimated time:  %s%s%s for %.0f grains at %.3g s per grain-step (%d threads; %s)\n", qual,
+    o += fmt::sprintf("estimated time:  %s%s%s for %.0f grains at %.3g s per grain-step (%d threads; %s)\n", qual,
                 format_duration(steps * grains * cost).c_str(),
                 bound_text.empty() ? "" : fmt::format(" (at most {})", format_duration(bound * grains * cost)).c_str(),
                 grains, cost, omp_get_max_threads(), source.c_str());
@@ -218,7 +220,7 @@ int check_case(const CaseConfig& c, BuiltCase& b) {
     const ParticleSourceSpec& s = c.sources[k];
     if (s.kind != SourceKind::granule || !(build_cost > 0)) continue;
     const double n = static_cast<double>(s.granule.count > 0 ? s.granule.count : b.planned_particles);
-    std::printf(
+    o += fmt::sprintf(
         "granule build:   %s: at most %s (max_steps = %lld builder steps on %.0f primaries at %.3g s per "
         "grain-step, the block's cost without bonds); the builds measured took 7,000-37,000 steps "
         "(docs/models/granule_builder.md), about %s at 37,000\n",
@@ -226,7 +228,13 @@ int check_case(const CaseConfig& c, BuiltCase& b) {
         static_cast<long long>(s.granule.max_steps), n, build_cost,
         format_duration(std::min<double>(37000, static_cast<double>(s.granule.max_steps)) * n * build_cost).c_str());
   }
-  std::printf("ok\n");
+  o += fmt::sprintf("ok\n");
+  return o;
+}
+
+int check_case(const CaseConfig& c, BuiltCase& b) {
+  const std::string o = check_report(c, b);
+  std::fputs(o.c_str(), stdout);
   return exit_ok;
 }
 

@@ -1,7 +1,9 @@
 // Progress: on a terminal one live line on stderr, redrawn with \r (stage, % of the stage,
 // simulated time, steps/s, ETA, the stage's key quantity); otherwise a plain line every few
-// seconds, so that logs of batch jobs stay readable. --quiet turns it off.
+// seconds, so that logs of batch jobs stay readable. --quiet turns it off. Given a sink (Python's,
+// a notebook's line), the progress goes there instead, at most every 0.2 s.
 #pragma once
+#include <functional>
 #include <string>
 
 namespace granum::app {
@@ -18,7 +20,8 @@ struct ProgressInfo {
 
 class Progress {
  public:
-  Progress(bool quiet, double plain_every);
+  using Sink = std::function<void(const ProgressInfo&)>;
+  Progress(bool quiet, double plain_every, Sink sink = {});
   // Called often; draws at most every 0.2 s (terminal) or plain_every s (not a terminal).
   void update(double wall_now, const ProgressInfo& info);
   // Ends the live line before other output.
@@ -29,6 +32,7 @@ class Progress {
   bool quiet_, tty_;
   double plain_every_, last_ = 0;  // the first line after one interval, when the speed means something
   bool drawn_ = false;
+  Sink sink_;
 };
 
 std::string format_duration(double seconds);

@@ -34,21 +34,6 @@ extern "C" void on_signal(int s) {
   if (!g_signal) g_signal = s;
 }
 
-// Installs the handlers for the life of a run. A signal that arrived since catch_stop_signals()
-// (while the case was read and built) is kept: the run then stops after its first step.
-struct SignalGuard {
-  using Handler = void (*)(int);
-  Handler old_int, old_term;
-  SignalGuard() {
-    old_int = std::signal(SIGINT, on_signal);
-    old_term = std::signal(SIGTERM, on_signal);
-  }
-  ~SignalGuard() {
-    std::signal(SIGINT, old_int);
-    std::signal(SIGTERM, old_term);
-  }
-};
-
 std::string g(double v) { return fmt::format("{:.10g}", v); }
 
 }  // namespace
@@ -62,7 +47,10 @@ void catch_stop_signals() {
 }
 
 Runner::Runner(const CaseConfig& c, BuiltCase b, RunOptions o)
-    : c_(c), b_(std::move(b)), o_(std::move(o)), progress_(o_.quiet, c.output.progress_every) {
+    : c_(c), b_(std::move(b)), o_(std::move(o)), progress_(o_.quiet, c.output.progress_every, o_.progress) {
+  if (!o_.stop) o_.stop = [] { return static_cast<int>(g_signal); };
+  if (!o_.message) o_.message = [](const std::string& m) { std::fprintf(stderr, "granum: %s\n", m.c_str()); };
+  o_.stop_every = std::max<std::int64_t>(1, o_.stop_every);
   st_.dt = b_.dt;
   st_.dt_rayleigh = b_.dt_rayleigh;
   st_.out_dir = std::filesystem::absolute(o_.out).string();
@@ -206,7 +194,7 @@ void Runner::event(const std::string& kind, const std::string& message) {
 void Runner::warn(const std::string& message) {
   event("warning", message);
   progress_.clear();
-  std::fprintf(stderr, "granum: warning: %s\n", message.c_str());
+  o_.message("warning: " + message);
 }
 
 // Bonds add springs that the Rayleigh step does not know: the time step against the packing's
@@ -236,7 +224,7 @@ void Runner::record_granule_events() {
     event(kind, message);
     if (!o_.quiet) {
       progress_.clear();
-      std::fprintf(stderr, "granum: %s\n", message.c_str());
+      o_.message(message);
     }
   }
   b_.granules.events.clear();
@@ -582,13 +570,16 @@ void Runner::report_progress() {
   progress_.update(now, p);
 }
 
-RunOutcome Runner::run() {
-  SignalGuard guard;
+RunOutcome Runner::run(const std::function<bool()>& pause) {
   sim::Simulation& sim = *b_.sim;
-  t0_ = std::chrono::steady_clock::now();
-  segment_step0_ = sim.step_count();
-  std::filesystem::create_directories(o_.out / "checkpoints");
-  if (!resumed_) {
+  const bool first = !started_;
+  started_ = true;
+  if (first) {
+    t0_ = std::chrono::steady_clock::now();
+    segment_step0_ = sim.step_count();
+    std::filesystem::create_directories(o_.out / "checkpoints");
+  }
+  if (first && !resumed_) {
     series_ = CsvLog(o_.out / "series.csv", series_header_all());
     events_ = CsvLog(o_.out / "events.csv", "time [s],step [-],stage,kind,message");
     event("run_start", fmt::format("case {}, {} stages, dt = {:.4g} s = {:.3g} dt_Rayleigh", c_.path, c_.stages.size(),
@@ -596,7 +587,7 @@ RunOutcome Runner::run() {
     for (const auto& w : b_.warnings) warn(w);
     record_granule_events();
   }
-  if (c_.output.vtk) {
+  if (first && c_.output.vtk) {
     io::VtkOptions vo;
     vo.contacts = c_.output.vtk_contacts;
     vo.binary = c_.output.vtk_binary;
@@ -604,13 +595,13 @@ RunOutcome Runner::run() {
     vtk_->set_history(st_.vtk_times);
   }
   try {
-    if (!resumed_) {
+    if (first && !resumed_) {
       begin_stage();
       sim.compute_forces();
       if (sim.particles().n_owned() == 0) warn("the case starts with no grains");
       write_outputs(true);
     }
-    write_run_json("running");
+    if (first) write_run_json("running");
     while (st_.stage < c_.stages.size()) {
       if (o_.stop_at_step && sim.step_count() >= *o_.stop_at_step) {  // a replay (commands.cpp, blow-up)
         checkpoint(o_.out / "checkpoints" / "stop.ckpt");
@@ -632,8 +623,7 @@ RunOutcome Runner::run() {
       const std::int64_t step = sim.step_count();
       const bool by_steps = c_.output.checkpoint_steps && step % *c_.output.checkpoint_steps == 0;
       const bool by_clock = c_.output.checkpoint_every && wall_now() - last_ckpt_wall_ >= *c_.output.checkpoint_every;
-      if (g_signal) {
-        const int s = g_signal;
+      if (const int s = step % o_.stop_every == 0 ? o_.stop() : 0) {
         progress_.clear();
         event("interrupted", fmt::format("signal {} ({}); checkpoint written", s, s == SIGINT ? "SIGINT" : "SIGTERM"));
         // no extra series row or frame here: the restarted run's outputs must equal an uninterrupted run's
@@ -645,6 +635,12 @@ RunOutcome Runner::run() {
       }
       if ((by_steps || by_clock) && st_.stage < c_.stages.size()) periodic_checkpoint();
       report_progress();
+      if (pause && st_.stage < c_.stages.size() && pause()) {
+        progress_.clear();
+        series_.flush();  // the rows so far, for a reader between steps
+        events_.flush();
+        return RunOutcome::paused;
+      }
     }
     progress_.clear();
     write_outputs(true);

@@ -4,7 +4,7 @@
 // outputs that are due are written (series row, ParaView frame), the stage's end condition is
 // checked (cheap ones every step, the kinetic energy every check_every steps), a stage that ended
 // is closed and the next one begun (its grains inserted, its wall motions and gravity applied),
-// and last a checkpoint is written when due or when SIGINT/SIGTERM arrived. Every decision that
+// and last a checkpoint is written when due or when the stop test says so. Every decision that
 // changes the simulation depends on simulated time and step counts only, never on the wall
 // clock, so a run restarted from a checkpoint continues bitwise.
 //
@@ -13,6 +13,7 @@
 #pragma once
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -35,10 +36,20 @@ struct RunOptions {
   std::string command_line;
   std::vector<io::InputFile> inputs;         // the case's input files at the start (restart_guard.hpp)
   std::optional<std::int64_t> stop_at_step;  // stop there with checkpoints/stop.ckpt (a blow-up replay)
+  // The stop test, asked every `stop_every` steps: a nonzero answer (the signal number, SIGINT or
+  // SIGTERM) ends the run with a checkpoint (RunOutcome::interrupted). Empty: the flag that
+  // catch_stop_signals() sets (the program's). The engine installs no signal handler itself.
+  std::function<int()> stop;
+  std::int64_t stop_every = 1;
+  // Where the progress goes, at most every 0.2 s: empty, the terminal (progress.hpp).
+  std::function<void(const ProgressInfo&)> progress;
+  // Where warnings and notes go (one line each, without "granum: "): empty, stderr.
+  std::function<void(const std::string&)> message;
 };
 
-// incomplete: every stage ran, but a lab test did not achieve what it was asked (LabTest::missed)
-enum class RunOutcome { completed, interrupted, incomplete };
+// incomplete: every stage ran, but a lab test did not achieve what it was asked (LabTest::missed);
+// paused: run(pause) returned because pause() said so; run() again continues the same run
+enum class RunOutcome { completed, interrupted, incomplete, paused };
 
 class Runner {
  public:
@@ -56,7 +67,11 @@ class Runner {
   void continue_at(std::size_t k, const std::vector<std::string>& old_names);
 
   // Throws BlowUpError from the engine (after writing run.json and the logs).
-  RunOutcome run();
+  RunOutcome run() { return run({}); }
+  // The same, returning `paused` when `pause()` is true after a step (asked once the step is
+  // complete: its outputs, stage change and checkpoint); a later call continues. Pausing changes
+  // nothing in the run: its outputs equal an uninterrupted run's (granum.Simulation.step).
+  RunOutcome run(const std::function<bool()>& pause);
 
   const sim::Simulation& sim() const { return *b_.sim; }
   const RunnerState& state() const { return st_; }
@@ -117,6 +132,7 @@ class Runner {
   std::filesystem::path last_checkpoint_;
   std::vector<std::filesystem::path> checkpoints_;  // periodic ones kept, oldest first
   bool resumed_ = false;
+  bool started_ = false;  // run() has opened the outputs; a call after a pause goes on
 };
 
 // The header of a [[track]]'s NAME.csv: time, step, then |v| and its difference per grain.
@@ -124,7 +140,8 @@ std::string track_header(const std::vector<std::int64_t>& ids);
 
 // From here on SIGINT and SIGTERM are recorded, not fatal: `granum run` and `restart` call it
 // before reading the case, so a signal during loading and building stops the run after its first
-// step with a checkpoint (exit 4), like one during the run.
+// step with a checkpoint (exit 4), like one during the run. The runner's default stop test reads
+// this flag; a Runner given RunOptions::stop (Python) does not.
 void catch_stop_signals();
 
 // Exit status of the signal that stopped a run (SIGINT, SIGTERM), 0 when none.

@@ -1,0 +1,391 @@
+"""granum from Python: the same cases, runs and results as the command line (docs/python.md).
+
+    import granum
+    case = granum.Case.load("examples/chung-ooi/glass-glass.toml", overrides={"simulation.dt": 1e-7})
+    print(case.check())
+    sim = granum.Simulation(case, out="runs/py")
+    sim.run()
+    p = sim.particles()          # dict of read-only numpy arrays, in id order, SI units
+
+A case goes through the program's own parser (TOML, ``--set`` and dicts meet the same checks and
+messages), a run through the program's own runner (series.csv and particles_final.csv equal those
+of ``granum run`` byte for byte), and a checkpoint written from Python continues with
+``granum restart``.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import tomllib
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _core
+from ._errors import BlowUpError, FileFormatError, InputError
+
+__all__ = [
+    "Case",
+    "Simulation",
+    "Interrupted",
+    "InputError",
+    "BlowUpError",
+    "FileFormatError",
+    "STOP",
+    "__version__",
+]
+
+__version__: str = _core.version
+
+Overrides = Union[Mapping[str, Any], Sequence[str], None]
+
+
+class _Stop:
+    """Return it from a callback to pause the run: run() and step() return "paused"."""
+
+    def __repr__(self) -> str:
+        return "granum.STOP"
+
+
+STOP = _Stop()
+
+
+def _set_strings(overrides: Overrides) -> List[str]:
+    """{"simulation.dt": 1e-7} or ["simulation.dt=1e-7"] -> the --set strings of the CLI."""
+    if overrides is None:
+        return []
+    if isinstance(overrides, Mapping):
+        return [f"{k}={_core.toml_value(v)}" for k, v in overrides.items()]
+    if isinstance(overrides, str):
+        raise TypeError("overrides: expected a dict {key: value} or a list of 'key=value' strings, not one string")
+    return [str(s) for s in overrides]
+
+
+class Case:
+    """A parsed, validated case: what ``granum run CASE --set ...`` would run."""
+
+    def __init__(self, core: _core.Case) -> None:
+        self._core = core
+
+    @classmethod
+    def load(cls, path: Union[str, os.PathLike[str]], overrides: Overrides = None) -> "Case":
+        """Reads a case file; ``overrides`` are ``--set`` values: {"simulation.dt": 1e-7}."""
+        return cls(_core.Case.load(os.fspath(path), _set_strings(overrides)))
+
+    @classmethod
+    def from_toml(cls, text: str, path: str = "case.toml", overrides: Overrides = None) -> "Case":
+        """A case from TOML text; ``path`` names it in messages and anchors its relative files."""
+        return cls(_core.Case.parse(text, path, _set_strings(overrides)))
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any], path: str = "case.toml", overrides: Overrides = None) -> "Case":
+        """A case from a dict of the case file's tables (``[[stage]]`` as a list of dicts).
+
+        The dict becomes TOML text (``Case.to_toml`` shows it) read by the same parser as a file,
+        so a wrong key gives the same InputError, key and message; its line is that text's."""
+        return cls.from_toml(_core.dict_to_toml(dict(d)), path, overrides)
+
+    def with_overrides(self, overrides: Overrides) -> "Case":
+        """This case with more ``--set`` values (the text stays; the overrides add up)."""
+        return Case(_core.Case.parse(self._core.text, self._core.path, self.overrides + _set_strings(overrides)))
+
+    @property
+    def path(self) -> str:
+        return self._core.path
+
+    @property
+    def name(self) -> str:
+        return self._core.name
+
+    @property
+    def text(self) -> str:
+        """The case text as read (overrides not applied): what checkpoints keep."""
+        return self._core.text
+
+    @property
+    def overrides(self) -> List[str]:
+        return list(self._core.overrides)
+
+    @property
+    def stages(self) -> List[str]:
+        return list(self._core.stages)
+
+    def check(self) -> str:
+        """The report of ``granum check``: grains, pair values, time step, stages, the estimate."""
+        return self._core.check()
+
+    def to_toml(self) -> str:
+        """The case as TOML with its overrides applied."""
+        return self._core.to_toml()
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The case as a dict (from to_toml): ``Case.from_dict(case.to_dict())`` is the same case."""
+        return tomllib.loads(self.to_toml())
+
+    def __repr__(self) -> str:
+        return f"granum.Case({self.path!r}, stages={self.stages!r}, overrides={self.overrides!r})"
+
+    def _repr_html_(self) -> str:
+        from html import escape
+
+        rows = "".join(f"<li>{escape(s)}</li>" for s in self.stages)
+        ov = "".join(f"<li><code>--set {escape(s)}</code></li>" for s in self.overrides) or "<li>none</li>"
+        return f"<b>granum case</b> <code>{escape(self.path)}</code><br>stages:<ol>{rows}</ol>overrides:<ul>{ov}</ul>"
+
+
+class Interrupted(KeyboardInterrupt):
+    """Ctrl-C (or Jupyter's interrupt) during a run: the run wrote ``checkpoint`` and run.json says
+    "interrupted"; ``granum restart CHECKPOINT`` continues it bitwise."""
+
+    def __init__(self, message: str, checkpoint: str) -> None:
+        super().__init__(message)
+        self.checkpoint = checkpoint
+
+
+ProgressSink = Callable[[Dict[str, Any]], None]
+
+
+def _terminal_progress() -> Optional[ProgressSink]:
+    """One live line: on a notebook's output (IPython display) or a terminal's stderr."""
+    try:
+        from IPython import get_ipython  # type: ignore[import]
+
+        shell = get_ipython()
+    except ImportError:
+        shell = None
+    if shell is not None and getattr(shell, "kernel", None) is not None:
+        from IPython.display import display  # type: ignore[import]
+
+        handle = display("", display_id=True)
+
+        def notebook(p: Dict[str, Any]) -> None:
+            handle.update(_progress_line(p))
+
+        return notebook
+    if sys.stderr.isatty():
+
+        def terminal(p: Dict[str, Any]) -> None:
+            sys.stderr.write("\r" + _progress_line(p)[:110].ljust(110))
+            sys.stderr.flush()
+
+        return terminal
+    return None
+
+
+def _progress_line(p: Dict[str, Any]) -> str:
+    pct = f"{100 * min(1.0, p['fraction']):5.1f}%" if p["fraction"] >= 0 else "   .."
+    eta = p["eta_seconds"]
+    eta_text = f"{eta:.0f} s" if eta >= 0 else "?"
+    q = f", {p['quantity']}" if p["quantity"] else ""
+    return (
+        f"[{p['stage']} {pct}] t = {p['time']:.6g} s, step {p['step']}, "
+        f"{p['steps_per_second']:.3g} steps/s, ETA {eta_text}{q}"
+    )
+
+
+StepCallback = Callable[["Simulation"], Any]
+StageCallback = Callable[["Simulation", str], Any]
+
+
+class Simulation:
+    """A run of a case, through the same Runner as ``granum run``: the same files in ``out``.
+
+    ``out``: the run folder (default: the case's [output] dir, else runs/CASE_NAME).
+    ``threads``: OpenMP threads (0: the case's [simulation] threads, else OpenMP's default).
+    ``progress``: True (a live line in a notebook or terminal), False, or a callable given a dict
+    (stage, fraction, time, step, steps_per_second, eta_seconds, quantity); default: True when
+    interactive. ``poll_every``: steps between two visits of Python (Ctrl-C, progress) while the
+    engine runs without the GIL.
+    """
+
+    def __init__(
+        self,
+        case: Case,
+        out: Union[str, os.PathLike[str], None] = None,
+        threads: int = 0,
+        progress: Union[bool, ProgressSink, None] = None,
+        poll_every: int = 100,
+    ) -> None:
+        if not isinstance(case, Case):
+            raise TypeError(f"case: expected a granum.Case, got {type(case).__name__}")
+        self.case = case
+        self._core = _core.Runner(case._core, "" if out is None else os.fspath(out), int(threads), int(poll_every))
+        if progress is None:
+            progress = sys.stderr.isatty() or "ipykernel" in sys.modules
+        self._progress: Optional[ProgressSink]
+        if progress is True:
+            self._progress = _terminal_progress()
+        elif progress is False:
+            self._progress = None
+        else:
+            self._progress = progress
+        self._on_step: List[tuple[int, StepCallback]] = []
+        self._on_stage_start: List[StageCallback] = []
+        self._on_stage_end: List[StageCallback] = []
+        self._started = False
+        self.status = "ready"
+
+    # ---- callbacks ------------------------------------------------------------------------
+
+    def on_step(self, fn: StepCallback, every: int = 1) -> StepCallback:
+        """Calls fn(sim) after every ``every``-th step (step counts as in series.csv); fn returning
+        granum.STOP pauses the run."""
+        if every < 1:
+            raise ValueError(f"every = {every}: expected an integer >= 1")
+        self._on_step.append((int(every), fn))
+        return fn
+
+    def on_stage_start(self, fn: StageCallback) -> StageCallback:
+        """Calls fn(sim, stage_name) when a stage begins (the first: before the first step)."""
+        self._on_stage_start.append(fn)
+        return fn
+
+    def on_stage_end(self, fn: StageCallback) -> StageCallback:
+        """Calls fn(sim, stage_name) when a stage has ended."""
+        self._on_stage_end.append(fn)
+        return fn
+
+    # ---- running --------------------------------------------------------------------------
+
+    def run(self, until_stage: Optional[str] = None) -> str:
+        """Runs to the end (or until the stage ``until_stage`` has ended); returns the status:
+        "completed", "incomplete" (a lab test missed its target) or "paused" (until_stage, or a
+        callback returned STOP). Raises Interrupted (a KeyboardInterrupt) on Ctrl-C, after the
+        checkpoint, and BlowUpError on a blow-up."""
+        k: Optional[int] = None
+        if until_stage is not None:
+            if until_stage not in self.case.stages:
+                raise ValueError(f"until_stage = {until_stage!r}: no such stage; stages: {', '.join(self.case.stages)}")
+            k = self.case.stages.index(until_stage)
+        return self._advance(None, k)
+
+    def step(self, n: int = 1) -> str:
+        """Runs n steps (fewer when the run ends first); returns the status as run() does."""
+        if n < 1:
+            raise ValueError(f"n = {n}: expected an integer >= 1")
+        return self._advance(int(n), None)
+
+    def _advance(self, steps: Optional[int], until_stage: Optional[int]) -> str:
+        if self._core.done:
+            raise RuntimeError(f"the run has ended ({self.status}); start a new Simulation")
+        if not self._started:
+            self._started = True
+            if self._stage_calls(self._on_stage_start, self.stage_name):
+                return self._paused()
+        end = None if steps is None else self.step_count + steps
+        stage_change = bool(self._on_stage_start or self._on_stage_end)
+        message = _print_message
+        while True:
+            chunk = None if end is None else end - self.step_count
+            for every, _ in self._on_step:
+                due = every - self.step_count % every
+                chunk = due if chunk is None else min(chunk, due)
+            stage0 = self.stage
+            res = self._core.advance(chunk, until_stage, stage_change, self._progress, message)
+            stop = False
+            if self.stage != stage0:
+                names = self.case.stages
+                stop |= self._stage_calls(self._on_stage_end, names[stage0])
+                if self.stage < len(names):
+                    stop |= self._stage_calls(self._on_stage_start, names[self.stage])
+            for every, fn in self._on_step:
+                if self.step_count % every == 0 and fn(self) is STOP:
+                    stop = True
+            if res == "interrupted":
+                self.status = "interrupted"
+                ck = self.last_checkpoint
+                raise Interrupted(f"granum: interrupted; checkpoint {ck}; continue with: granum restart {ck}", ck)
+            if res != "paused":
+                self.status = res
+                return res
+            if stop or (end is not None and self.step_count >= end):
+                return self._paused()
+            if until_stage is not None and self.stage > until_stage:
+                return self._paused()
+
+    def _paused(self) -> str:
+        self.status = "paused"
+        return "paused"
+
+    def _stage_calls(self, fns: List[StageCallback], name: str) -> bool:
+        return any([fn(self, name) is STOP for fn in fns])
+
+    # ---- state ----------------------------------------------------------------------------
+
+    @property
+    def time(self) -> float:
+        """Simulated time [s]."""
+        return self._core.time
+
+    @property
+    def step_count(self) -> int:
+        return self._core.step
+
+    @property
+    def dt(self) -> float:
+        """Time step [s]."""
+        return self._core.dt
+
+    @property
+    def stage(self) -> int:
+        """Index of the current stage (len(case.stages) when all have run)."""
+        return self._core.stage
+
+    @property
+    def stage_name(self) -> str:
+        k = self.stage
+        return self.case.stages[k] if k < len(self.case.stages) else ""
+
+    @property
+    def out(self) -> str:
+        """The run folder (absolute)."""
+        return self._core.out
+
+    @property
+    def last_checkpoint(self) -> str:
+        return self._core.last_checkpoint
+
+    def summary(self) -> str:
+        """The lab tests' summary lines, as ``granum run`` ends with."""
+        return self._core.summary()
+
+    def particles(self) -> Dict[str, np.ndarray]:
+        """The grains: id, radius [m], mass [kg], material (index into material_names), x [m],
+        v [m/s], omega [rad/s], force [N], torque [N m], contacts; copies in id order, read-only."""
+        return _read_only(self._core.particles())
+
+    def walls(self) -> Dict[str, Any]:
+        """The walls in the engine's order (a box as its faces): name, point [m], normal, velocity
+        [m/s], displacement [m], force [N] and torque [N m] of the grains on it, contacts."""
+        return _read_only(self._core.walls())
+
+    @property
+    def material_names(self) -> List[str]:
+        return list(self._core.material_names())
+
+    def __repr__(self) -> str:
+        return (
+            f"granum.Simulation({self.case.path!r}, out={self.out!r}, status={self.status!r}, "
+            f"t={self.time:.6g} s, step={self.step_count}, stage={self.stage_name!r})"
+        )
+
+    def _repr_html_(self) -> str:
+        from html import escape
+
+        return (
+            f"<b>granum simulation</b> of <code>{escape(self.case.path)}</code>: {escape(self.status)}, "
+            f"t = {self.time:.6g} s, step {self.step_count}, stage {escape(self.stage_name) or '(done)'}, "
+            f"out <code>{escape(self.out)}</code>"
+        )
+
+
+def _print_message(m: str) -> None:
+    print(f"granum: {m}", file=sys.stderr)
+
+
+def _read_only(d: Dict[str, Any]) -> Dict[str, Any]:
+    for v in d.values():
+        if isinstance(v, np.ndarray):
+            v.flags.writeable = False
+    return d

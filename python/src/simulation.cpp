@@ -1,0 +1,256 @@
+// granum._core.Runner: a run of a case through the program's own Runner (app/runner.hpp), so a run
+// from Python writes the same files as `granum run`, bitwise. The GIL is released while the engine
+// steps; every `poll_every` steps the stop test takes it back to serve Python's signal handlers
+// (PyErr_CheckSignals: Ctrl-C, Jupyter's interrupt), and the progress sink takes it to call the
+// Python callable. Arrays are copies in id order, in SI units.
+#include <omp.h>
+#include <csignal>
+#include <optional>
+
+#include <fmt/format.h>
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "granum/app/case_builder.hpp"
+#include "granum/app/restart_guard.hpp"
+#include "granum/app/runner.hpp"
+#include "granum/core/error.hpp"
+
+namespace granum::python {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* outcome_name(app::RunOutcome r) {
+  switch (r) {
+    case app::RunOutcome::completed:
+      return "completed";
+    case app::RunOutcome::interrupted:
+      return "interrupted";
+    case app::RunOutcome::incomplete:
+      return "incomplete";
+    case app::RunOutcome::paused:
+      return "paused";
+  }
+  return "?";
+}
+
+py::array_t<double> vec3_array(const std::vector<Vec3>& v, const std::vector<index_t>& order) {
+  py::array_t<double> a({static_cast<py::ssize_t>(order.size()), py::ssize_t{3}});
+  auto w = a.mutable_unchecked<2>();
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const Vec3& x = v[static_cast<std::size_t>(order[k])];
+    w(k, 0) = x.x;
+    w(k, 1) = x.y;
+    w(k, 2) = x.z;
+  }
+  return a;
+}
+
+template <class T, class U>
+py::array_t<T> scalar_array(const std::vector<U>& v, const std::vector<index_t>& order) {
+  py::array_t<T> a(static_cast<py::ssize_t>(order.size()));
+  auto w = a.template mutable_unchecked<1>();
+  for (std::size_t k = 0; k < order.size(); ++k) w(k) = static_cast<T>(v[static_cast<std::size_t>(order[k])]);
+  return a;
+}
+
+}  // namespace
+
+class Runner {
+ public:
+  Runner(const Case& pc, const std::string& out, int threads, std::int64_t poll_every)
+      : c_(std::make_unique<app::CaseConfig>(pc.c)) {
+    if (threads > 0) c_->simulation.threads = threads;
+    if (c_->simulation.threads > 0) omp_set_num_threads(c_->simulation.threads);
+    fs::path dir = out;
+    if (dir.empty()) dir = !c_->output.dir.empty() ? fs::path(c_->output.dir) : fs::path("runs") / c_->name;
+    app::BuiltCase b;
+    {
+      py::gil_scoped_release nogil;
+      b = app::build_case(*c_);
+    }
+    app::remove_stale_temporaries(dir);  // a killed run's NAME.tmpPID files
+    app::RunOptions o;
+    o.out = dir;
+    o.command_line = "python: granum.Simulation(" + c_->path + ")";
+    o.inputs = app::case_inputs(*c_);
+    o.stop_every = std::max<std::int64_t>(1, poll_every);
+    o.stop = [this] { return stop_test(); };
+    o.progress = [this](const app::ProgressInfo& p) { progress(p); };
+    o.message = [this](const std::string& m) { message(m); };
+    r_ = std::make_unique<app::Runner>(*c_, std::move(b), o);
+  }
+
+  // Runs until the end, or until `steps` more steps, or until stage index `until_stage` has ended,
+  // or (stage_change) until the stage changes; returns the outcome's name.
+  std::string advance(std::optional<std::int64_t> steps, std::optional<std::size_t> until_stage, bool stage_change,
+                      py::object progress, py::object message) {
+    if (done_) throw std::runtime_error(fmt::format("the run has ended ({}); start a new Simulation", done_name_));
+    progress_cb_ = std::move(progress);
+    message_cb_ = std::move(message);
+    error_.reset();
+    const sim::Simulation& sim = r_->sim();
+    const std::optional<std::int64_t> target =
+        steps ? std::optional<std::int64_t>(sim.step_count() + *steps) : std::nullopt;
+    const std::size_t stage0 = r_->state().stage;
+    auto pause = [&] {
+      if (error_) return true;
+      if (target && sim.step_count() >= *target) return true;
+      if (until_stage && r_->state().stage > *until_stage) return true;
+      return stage_change && r_->state().stage != stage0;
+    };
+    app::RunOutcome res;
+    {
+      py::gil_scoped_release nogil;
+      res = r_->run(pause);
+    }
+    progress_cb_ = py::none();
+    message_cb_ = py::none();
+    if (error_) {  // a callback raised
+      auto e = std::move(*error_);
+      error_.reset();
+      throw e;
+    }
+    if (res != app::RunOutcome::paused) {
+      done_ = true;
+      done_name_ = outcome_name(res);
+    }
+    return outcome_name(res);
+  }
+
+  py::dict particles() const {
+    const auto& p = r_->sim().particles();
+    const auto& order = p.by_id();
+    py::dict d;
+    d["id"] = scalar_array<std::int64_t>(p.id, order);
+    d["radius"] = scalar_array<double>(p.radius, order);
+    d["mass"] = scalar_array<double>(p.mass, order);
+    d["material"] = scalar_array<std::int32_t>(p.material, order);
+    d["x"] = vec3_array(p.x, order);
+    d["v"] = vec3_array(p.v, order);
+    d["omega"] = vec3_array(p.omega, order);
+    d["force"] = vec3_array(p.force, order);
+    d["torque"] = vec3_array(p.torque, order);
+    d["contacts"] = scalar_array<std::int32_t>(p.contacts, order);
+    return d;
+  }
+
+  py::dict walls() const {
+    const auto& w = r_->sim().walls();
+    std::vector<index_t> order(w.size());
+    std::vector<Vec3> point, normal, vel, disp, force, torque;
+    std::vector<int> contacts;
+    std::vector<std::string> names;
+    for (std::size_t k = 0; k < w.size(); ++k) {
+      order[k] = static_cast<index_t>(k);
+      names.push_back(w[k].name);
+      point.push_back(w[k].point);
+      normal.push_back(w[k].normal);
+      vel.push_back(w[k].velocity);
+      disp.push_back(w[k].displacement);
+      force.push_back(w[k].force);
+      torque.push_back(w[k].torque);
+      contacts.push_back(w[k].contacts);
+    }
+    py::dict d;
+    d["name"] = names;
+    d["point"] = vec3_array(point, order);
+    d["normal"] = vec3_array(normal, order);
+    d["velocity"] = vec3_array(vel, order);
+    d["displacement"] = vec3_array(disp, order);
+    d["force"] = vec3_array(force, order);
+    d["torque"] = vec3_array(torque, order);
+    d["contacts"] = scalar_array<std::int32_t>(contacts, order);
+    return d;
+  }
+
+  std::vector<std::string> material_names() const {
+    std::vector<std::string> v;
+    const auto& mt = r_->sim().materials();
+    for (int k = 0; k < mt.size(); ++k) v.push_back(mt[k].name);
+    return v;
+  }
+
+  double time() const { return r_->sim().time(); }
+  std::int64_t step() const { return r_->sim().step_count(); }
+  double dt() const { return r_->sim().dt(); }
+  std::size_t stage() const { return r_->state().stage; }
+  std::string out() const { return r_->state().out_dir; }
+  std::string last_checkpoint() const { return r_->last_checkpoint().string(); }
+  std::string summary() { return r_->summary(); }
+  std::string missed() const { return r_->missed(); }
+  bool done() const { return done_; }
+
+ private:
+  // With the GIL: Python's signal handlers run here; KeyboardInterrupt (or any exception they
+  // raise) stops the run with a checkpoint, as SIGINT does `granum run`.
+  int stop_test() {
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) {
+      PyErr_Clear();  // the Python layer raises KeyboardInterrupt naming the checkpoint
+      return SIGINT;
+    }
+    return 0;
+  }
+
+  void progress(const app::ProgressInfo& p) {
+    py::gil_scoped_acquire gil;
+    if (progress_cb_.is_none() || error_) return;
+    try {
+      py::dict d;
+      d["stage"] = p.stage;
+      d["fraction"] = p.fraction;
+      d["time"] = p.time;
+      d["step"] = p.step;
+      d["steps_per_second"] = p.steps_per_second;
+      d["eta_seconds"] = p.eta_seconds;
+      d["quantity"] = p.quantity;
+      progress_cb_(d);
+    } catch (py::error_already_set& e) {
+      error_ = std::move(e);
+    }
+  }
+
+  void message(const std::string& m) {
+    py::gil_scoped_acquire gil;
+    if (message_cb_.is_none() || error_) return;
+    try {
+      message_cb_(m);
+    } catch (py::error_already_set& e) {
+      error_ = std::move(e);
+    }
+  }
+
+  std::unique_ptr<app::CaseConfig> c_;  // the Runner refers to it
+  std::unique_ptr<app::Runner> r_;
+  py::object progress_cb_ = py::none(), message_cb_ = py::none();
+  std::optional<py::error_already_set> error_;
+  bool done_ = false;
+  std::string done_name_;
+};
+
+void bind_simulation(py::module_& m) {
+  py::class_<Runner>(m, "Runner")
+      .def(py::init<const Case&, const std::string&, int, std::int64_t>(), py::arg("case"), py::arg("out"),
+           py::arg("threads"), py::arg("poll_every"))
+      .def("advance", &Runner::advance, py::arg("steps"), py::arg("until_stage"), py::arg("stage_change"),
+           py::arg("progress"), py::arg("message"))
+      .def("particles", &Runner::particles)
+      .def("walls", &Runner::walls)
+      .def("material_names", &Runner::material_names)
+      .def("summary", &Runner::summary)
+      .def("missed", &Runner::missed)
+      .def_property_readonly("time", &Runner::time)
+      .def_property_readonly("step", &Runner::step)
+      .def_property_readonly("dt", &Runner::dt)
+      .def_property_readonly("stage", &Runner::stage)
+      .def_property_readonly("out", &Runner::out)
+      .def_property_readonly("last_checkpoint", &Runner::last_checkpoint)
+      .def_property_readonly("done", &Runner::done);
+}
+
+}  // namespace granum::python
