@@ -8,3 +8,6 @@ function(granum_pytest name label file)
 endfunction()
 
 granum_pytest(python_module unit test_module.py)
+granum_pytest(python_case unit test_case.py)
+granum_pytest(python_simulation unit test_simulation.py)
+granum_pytest(python_interrupt unit test_interrupt.py)

@@ -1,0 +1,125 @@
+"""granum.Simulation: the program's Runner from Python (issue 14, items 3-5).
+
+A run from Python, paused and resumed by step(), run(until_stage=...) and callbacks, writes
+series.csv and particles_final.csv byte-identical to `granum run` of the same case; arrays are
+read-only copies in id order.
+"""
+
+import filecmp
+import json
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import granum
+
+SRC = Path(os.environ["GRANUM_SOURCE_DIR"])
+CASES = SRC / "tests" / "program" / "cases"
+GRANUM = os.environ["GRANUM_BIN"]
+POUR = CASES / "restart.toml"  # 400 grains poured into a box, then a lid pressed: ~20,000 steps, 1 s
+
+
+@pytest.fixture(scope="module")
+def cli_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("cli")
+    subprocess.run([GRANUM, "run", str(POUR), "--out", str(out), "-q", "--threads", "1"], check=True)
+    return out
+
+
+def same_files(a, b):
+    for name in ("series.csv", "particles_final.csv", "events.csv"):
+        if name == "events.csv":
+            # the messages name the case and the folder alike; the rows' kinds and steps must agree
+            rows = lambda d: [r.split(",")[1:4] for r in (d / name).read_text().splitlines()]
+            assert rows(a) == rows(b), name
+            continue
+        assert filecmp.cmp(a / name, b / name, shallow=False), f"{name} differs from the program's"
+
+
+def test_run_equals_the_program_bitwise(cli_run, tmp_path):
+    sim = granum.Simulation(granum.Case.load(POUR), out=tmp_path, threads=1, progress=False)
+    assert sim.run() == "completed"
+    same_files(cli_run, tmp_path)
+    assert json.loads((tmp_path / "run.json").read_text())["status"] == "completed"
+    assert (tmp_path / "checkpoints" / "final.ckpt").exists()
+
+
+def test_paused_run_equals_the_program_bitwise(cli_run, tmp_path):
+    sim = granum.Simulation(granum.Case.load(POUR), out=tmp_path, threads=1, progress=False)
+    seen = []
+    sim.on_step(lambda s: seen.append(s.step_count), every=997)
+    starts, ends = [], []
+    sim.on_stage_start(lambda s, name: starts.append((name, s.stage_name)))
+    sim.on_stage_end(lambda s, name: ends.append(name))
+    assert sim.step(10) == "paused" and sim.step_count == 10
+    assert sim.run(until_stage="pour") == "paused"
+    assert sim.stage_name == "press" and ends == ["pour"]
+    assert sim.time >= 0.04 - 1.5 * sim.dt  # the pour stage lasts 0.04 s
+    assert sim.step(123) == "paused"
+    assert sim.run() == "completed"
+    assert seen == list(range(997, sim.step_count + 1, 997))
+    assert starts == [("pour", "pour"), ("press", "press")] and ends == ["pour", "press"]
+    same_files(cli_run, tmp_path)
+    with pytest.raises(RuntimeError, match="has ended"):
+        sim.step()
+
+
+def test_stop_from_a_callback(tmp_path):
+    sim = granum.Simulation(granum.Case.load(POUR), out=tmp_path, threads=1, progress=False)
+    sim.on_step(lambda s: granum.STOP if s.step_count >= 300 else None, every=100)
+    assert sim.run() == "paused" and sim.step_count == 300 and sim.status == "paused"
+
+
+def test_arrays_are_read_only_copies_in_id_order(tmp_path):
+    sim = granum.Simulation(granum.Case.load(POUR), out=tmp_path, threads=1, progress=False)
+    sim.step(500)
+    p = sim.particles()
+    n = len(p["id"])
+    assert n == 400 and list(p["id"]) == list(range(400))
+    assert p["x"].shape == (n, 3) and p["x"].dtype == np.float64
+    for k, a in p.items():
+        assert not a.flags.writeable, k
+        with pytest.raises(ValueError):
+            a[0] = 0
+    # a copy: stepping on leaves it as it was
+    x0 = p["x"].copy()
+    sim.step(50)
+    assert np.array_equal(p["x"], x0) and not np.array_equal(sim.particles()["x"], x0)
+    # the radii come from the case's range, the masses from the density (2500 kg/m^3)
+    r = p["radius"]
+    assert r.min() >= 0.0008 and r.max() <= 0.0012
+    assert np.allclose(p["mass"], 2500 * 4 / 3 * np.pi * r**3, rtol=1e-12)
+    assert sim.material_names[p["material"][0]] == "glass"
+    w = sim.walls()
+    assert "lid" in w["name"] and w["force"].shape == (len(w["name"]), 3)
+    assert not w["force"].flags.writeable
+
+
+def test_case_errors_before_a_run(tmp_path):
+    sim = granum.Simulation(granum.Case.load(POUR), out=tmp_path, progress=False)
+    with pytest.raises(ValueError, match="no such stage"):
+        sim.run(until_stage="settle")
+    with pytest.raises(TypeError):
+        granum.Simulation("case.toml")  # type: ignore[arg-type]
+
+
+def test_progress_sink_and_messages(tmp_path, capsys):
+    got = []
+    sim = granum.Simulation(granum.Case.load(POUR), out=tmp_path, threads=1, progress=got.append)
+    sim.run(until_stage="pour")
+    for p in got:
+        assert set(p) >= {"stage", "fraction", "time", "step", "steps_per_second", "eta_seconds", "quantity"}
+        assert p["stage"].startswith("pour")
+    assert capsys.readouterr().err == ""  # the engine writes nothing to the terminal by itself
+
+
+def test_blow_up_raises(tmp_path):
+    case = granum.Case.load(CASES / "blowup_dt.toml")
+    sim = granum.Simulation(case, out=tmp_path, threads=1, progress=False)
+    with pytest.raises(granum.BlowUpError) as e:
+        sim.run()
+    assert json.loads((tmp_path / "run.json").read_text())["status"] == "blow_up"
+    assert e.value.message
