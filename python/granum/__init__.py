@@ -269,6 +269,22 @@ class Simulation:
     def _advance(self, steps: Optional[int], until_stage: Optional[int]) -> str:
         if self._core.done:
             raise RuntimeError(f"the run has ended ({self.status}); start a new Simulation")
+        try:
+            return self._loop(steps, until_stage)
+        except Interrupted:
+            raise
+        except KeyboardInterrupt as e:
+            # Ctrl-C while Python ran (a callback, between two stretches of steps): the same stop
+            if not self._core.interrupt():
+                raise
+            raise self._interrupted() from e
+
+    def _interrupted(self) -> "Interrupted":
+        self.status = "interrupted"
+        ck = self.last_checkpoint
+        return Interrupted(f"granum: interrupted; checkpoint {ck}; continue with: granum restart {ck}", ck)
+
+    def _loop(self, steps: Optional[int], until_stage: Optional[int]) -> str:
         if not self._started:
             self._started = True
             if self._stage_calls(self._on_stage_start, self.stage_name):
@@ -283,6 +299,8 @@ class Simulation:
                 chunk = due if chunk is None else min(chunk, due)
             stage0 = self.stage
             res = self._core.advance(chunk, until_stage, stage_change, self._progress, message)
+            if res == "interrupted":
+                raise self._interrupted()
             stop = False
             if self.stage != stage0:
                 names = self.case.stages
@@ -292,10 +310,6 @@ class Simulation:
             for every, fn in self._on_step:
                 if self.step_count % every == 0 and fn(self) is STOP:
                     stop = True
-            if res == "interrupted":
-                self.status = "interrupted"
-                ck = self.last_checkpoint
-                raise Interrupted(f"granum: interrupted; checkpoint {ck}; continue with: granum restart {ck}", ck)
             if res != "paused":
                 self.status = res
                 return res

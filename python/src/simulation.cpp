@@ -122,6 +122,16 @@ class Runner {
     return outcome_name(res);
   }
 
+  // Ctrl-C that came while Python ran between two advance() calls: the checkpoint of a stop.
+  bool interrupt() {
+    if (done_ || !r_->under_way()) return false;
+    py::gil_scoped_release nogil;
+    r_->interrupt(SIGINT);
+    done_ = true;
+    done_name_ = "interrupted";
+    return true;
+  }
+
   py::dict particles() const {
     const auto& p = r_->sim().particles();
     const auto& order = p.by_id();
@@ -239,6 +249,7 @@ void bind_simulation(py::module_& m) {
            py::arg("threads"), py::arg("poll_every"))
       .def("advance", &Runner::advance, py::arg("steps"), py::arg("until_stage"), py::arg("stage_change"),
            py::arg("progress"), py::arg("message"))
+      .def("interrupt", &Runner::interrupt)
       .def("particles", &Runner::particles)
       .def("walls", &Runner::walls)
       .def("material_names", &Runner::material_names)

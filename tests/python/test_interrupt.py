@@ -1,7 +1,8 @@
 """Ctrl-C during Simulation.run() (issue 14, item 4): SIGINT to a Python process running a case
 gives granum.Interrupted (a KeyboardInterrupt) naming the checkpoint, run.json "interrupted", and
 `granum restart` of that checkpoint ends with the particles_final.csv and series.csv of a straight
-`granum run`, byte for byte."""
+`granum run`, byte for byte: for a signal while the engine steps without the GIL (served by the
+stop test's PyErr_CheckSignals) and for one while a Python callback runs."""
 
 import filecmp
 import json
@@ -11,18 +12,22 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 SRC = Path(os.environ["GRANUM_SOURCE_DIR"])
 CASE = SRC / "tests" / "program" / "cases" / "restart.toml"
 GRANUM = os.environ["GRANUM_BIN"]
 SLOWER = "simulation.dt_rayleigh_fraction=0.1"  # twice the steps: room to interrupt
 
 CHILD = r"""
-import sys, granum
+import sys, time, granum
 case = granum.Case.load(sys.argv[1], overrides=[sys.argv[3]])
 sim = granum.Simulation(case, out=sys.argv[2], threads=1, progress=False, poll_every=50)
 def ready(s):
     if s.step_count == 2000:
         print("READY", flush=True)
+        if sys.argv[4] == "callback":
+            time.sleep(30)  # the signal lands here, in Python
 sim.on_step(ready, every=1000)
 try:
     sim.run()
@@ -33,12 +38,24 @@ print("COMPLETED", flush=True)
 """
 
 
-def test_sigint_checkpoint_and_bitwise_restart(tmp_path):
-    ref = tmp_path / "ref"
-    subprocess.run([GRANUM, "run", str(CASE), "--out", str(ref), "-q", "--threads", "1", "--set", SLOWER], check=True)
+_ref = []
+
+
+def reference(tmp_path):
+    """The straight run from the command line, once for both tests."""
+    if not _ref:
+        ref = tmp_path / "ref"
+        subprocess.run([GRANUM, "run", str(CASE), "--out", str(ref), "-q", "--threads", "1", "--set", SLOWER], check=True)
+        _ref.append(ref)
+    return _ref[0]
+
+
+@pytest.mark.parametrize("where", ["engine", "callback"])
+def test_sigint_checkpoint_and_bitwise_restart(tmp_path, where):
+    ref = reference(tmp_path)
     out = tmp_path / "py"
     child = subprocess.Popen(
-        [sys.executable, "-c", CHILD, str(CASE), str(out), SLOWER],
+        [sys.executable, "-c", CHILD, str(CASE), str(out), SLOWER, where],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,

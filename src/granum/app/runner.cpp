@@ -570,6 +570,18 @@ void Runner::report_progress() {
   progress_.update(now, p);
 }
 
+RunOutcome Runner::interrupt(int s) {
+  if (!started_ || st_.stage >= c_.stages.size()) throw std::logic_error("Runner::interrupt: the run is not under way");
+  progress_.clear();
+  event("interrupted", fmt::format("signal {} ({}); checkpoint written", s, s == SIGINT ? "SIGINT" : "SIGTERM"));
+  // no extra series row or frame here: the restarted run's outputs must equal an uninterrupted run's
+  periodic_checkpoint();
+  finish_labs();
+  write_run_json("interrupted", fmt::format("stopped by {}; continue with: granum restart {}",
+                                            s == SIGINT ? "SIGINT" : "SIGTERM", last_checkpoint_.string()));
+  return RunOutcome::interrupted;
+}
+
 RunOutcome Runner::run(const std::function<bool()>& pause) {
   sim::Simulation& sim = *b_.sim;
   const bool first = !started_;
@@ -623,16 +635,7 @@ RunOutcome Runner::run(const std::function<bool()>& pause) {
       const std::int64_t step = sim.step_count();
       const bool by_steps = c_.output.checkpoint_steps && step % *c_.output.checkpoint_steps == 0;
       const bool by_clock = c_.output.checkpoint_every && wall_now() - last_ckpt_wall_ >= *c_.output.checkpoint_every;
-      if (const int s = step % o_.stop_every == 0 ? o_.stop() : 0) {
-        progress_.clear();
-        event("interrupted", fmt::format("signal {} ({}); checkpoint written", s, s == SIGINT ? "SIGINT" : "SIGTERM"));
-        // no extra series row or frame here: the restarted run's outputs must equal an uninterrupted run's
-        periodic_checkpoint();
-        finish_labs();
-        write_run_json("interrupted", fmt::format("stopped by {}; continue with: granum restart {}",
-                                                  s == SIGINT ? "SIGINT" : "SIGTERM", last_checkpoint_.string()));
-        return RunOutcome::interrupted;
-      }
+      if (const int s = step % o_.stop_every == 0 ? o_.stop() : 0) return interrupt(s);
       if ((by_steps || by_clock) && st_.stage < c_.stages.size()) periodic_checkpoint();
       report_progress();
       if (pause && st_.stage < c_.stages.size() && pause()) {

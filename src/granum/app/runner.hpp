@@ -72,6 +72,10 @@ class Runner {
   // complete: its outputs, stage change and checkpoint); a later call continues. Pausing changes
   // nothing in the run: its outputs equal an uninterrupted run's (granum.Simulation.step).
   RunOutcome run(const std::function<bool()>& pause);
+  // Ends a paused run as the stop test does (events.csv, a checkpoint, run.json "interrupted"):
+  // a stop that came between two run(pause) calls (Python: Ctrl-C in a callback).
+  RunOutcome interrupt(int signal);
+  bool under_way() const { return started_ && st_.stage < c_.stages.size(); }
 
   const sim::Simulation& sim() const { return *b_.sim; }
   const RunnerState& state() const { return st_; }
