@@ -24,6 +24,7 @@ import numpy as np
 
 from . import _core
 from ._errors import BlowUpError, FileFormatError, InputError
+from ._read import Run, read, read_table
 
 __all__ = [
     "Case",
@@ -33,6 +34,9 @@ __all__ = [
     "BlowUpError",
     "FileFormatError",
     "STOP",
+    "read",
+    "read_table",
+    "Run",
     "__version__",
 ]
 
@@ -373,6 +377,20 @@ class Simulation:
         """The walls in the engine's order (a box as its faces): name, point [m], normal, velocity
         [m/s], displacement [m], force [N] and torque [N m] of the grains on it, contacts."""
         return _read_only(self._core.walls())
+
+    def contacts(self) -> Dict[str, np.ndarray]:
+        """The touching grain pairs of the last step, by (id_i, id_j), id_i < id_j: overlap [m],
+        force [N] on grain id_i (n x 3); copies, read-only."""
+        return _read_only(self._core.contacts())
+
+    def wall_contacts(self) -> Dict[str, np.ndarray]:
+        """The touching (grain, wall) pairs of the last step, by (wall, id): id, wall (index into
+        walls()), overlap [m], force [N] on the grain, point [m] of contact; copies, read-only."""
+        return _read_only(self._core.wall_contacts())
+
+    def read(self) -> Run:
+        """The run folder as tables (granum.read)."""
+        return read(self.out)
 
     @property
     def material_names(self) -> List[str]:

@@ -4,7 +4,9 @@
 // (PyErr_CheckSignals: Ctrl-C, Jupyter's interrupt), and the progress sink takes it to call the
 // Python callable. Arrays are copies in id order, in SI units.
 #include <omp.h>
+#include <algorithm>
 #include <csignal>
+#include <utility>
 #include <optional>
 
 #include <fmt/format.h>
@@ -178,6 +180,41 @@ class Runner {
     return d;
   }
 
+  py::dict contacts() const {
+    const auto& pc = r_->sim().pair_contacts();
+    std::vector<index_t> rows;
+    for (std::size_t k = 0; k < pc.size(); ++k)
+      if (pc.touching[k]) rows.push_back(static_cast<index_t>(k));
+    std::sort(rows.begin(), rows.end(), [&](index_t a, index_t b) {
+      const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
+      return std::pair(pc.id_i[ua], pc.id_j[ua]) < std::pair(pc.id_i[ub], pc.id_j[ub]);
+    });
+    py::dict d;
+    d["id_i"] = scalar_array<std::int64_t>(pc.id_i, rows);
+    d["id_j"] = scalar_array<std::int64_t>(pc.id_j, rows);
+    d["overlap"] = scalar_array<double>(pc.overlap, rows);
+    d["force"] = vec3_array(pc.f, rows);
+    return d;
+  }
+
+  py::dict wall_contacts() const {
+    const auto& wc = r_->sim().wall_contacts();
+    std::vector<index_t> rows;
+    for (std::size_t k = 0; k < wc.size(); ++k)
+      if (wc.touching[k]) rows.push_back(static_cast<index_t>(k));
+    std::sort(rows.begin(), rows.end(), [&](index_t a, index_t b) {
+      const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
+      return std::pair(wc.w[ua], wc.id[ua]) < std::pair(wc.w[ub], wc.id[ub]);
+    });
+    py::dict d;
+    d["id"] = scalar_array<std::int64_t>(wc.id, rows);
+    d["wall"] = scalar_array<std::int32_t>(wc.w, rows);
+    d["overlap"] = scalar_array<double>(wc.overlap, rows);
+    d["force"] = vec3_array(wc.f, rows);
+    d["point"] = vec3_array(wc.x_c, rows);
+    return d;
+  }
+
   std::vector<std::string> material_names() const {
     std::vector<std::string> v;
     const auto& mt = r_->sim().materials();
@@ -252,6 +289,8 @@ void bind_simulation(py::module_& m) {
       .def("interrupt", &Runner::interrupt)
       .def("particles", &Runner::particles)
       .def("walls", &Runner::walls)
+      .def("contacts", &Runner::contacts)
+      .def("wall_contacts", &Runner::wall_contacts)
       .def("material_names", &Runner::material_names)
       .def("summary", &Runner::summary)
       .def("missed", &Runner::missed)

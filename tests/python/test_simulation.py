@@ -123,3 +123,40 @@ def test_blow_up_raises(tmp_path):
         sim.run()
     assert json.loads((tmp_path / "run.json").read_text())["status"] == "blow_up"
     assert e.value.message
+
+
+def test_contacts_against_brute_force(tmp_path):
+    sim = granum.Simulation(granum.Case.load(POUR), out=tmp_path, threads=1, progress=False)
+    sim.run()  # the pressed packing
+    p, c = sim.particles(), sim.contacts()
+    x, r = p["x"], p["radius"]
+    d = np.linalg.norm(x[:, None, :] - x[None, :, :], axis=2)
+    gap = d - (r[:, None] + r[None, :])
+    i, j = np.nonzero(np.triu(gap < 0, k=1))  # ids are 0..n-1 in id order
+    assert len(i) > 100
+    assert list(zip(c["id_i"], c["id_j"])) == list(zip(i, j))
+    assert np.allclose(c["overlap"], -gap[i, j], rtol=1e-9, atol=1e-15)
+    assert not c["force"].flags.writeable
+    # grain-wall: the box floor (z = 0) touches the grains with z < r
+    w = sim.walls()
+    floor = w["name"].index("box_zlo")
+    wc = sim.wall_contacts()
+    on_floor = wc["id"][wc["wall"] == floor]
+    assert list(on_floor) == list(np.nonzero(x[:, 2] < r)[0])
+    assert np.allclose(wc["overlap"][wc["wall"] == floor], (r - x[:, 2])[on_floor], rtol=1e-9, atol=1e-15)
+
+
+def test_read_run_folder(cli_run):
+    run = granum.read(cli_run)
+    assert run.status == "completed" and run.info["case"]["name"] == "restart"
+    s = run.series
+    assert s.attrs["units"]["time"] == "s" and s.attrs["units"]["kinetic_energy"] == "J"
+    lines = (cli_run / "series.csv").read_text().splitlines()
+    assert len(s) == len(lines) - 1
+    assert list(s["step"]) == [int(row.split(",")[1]) for row in lines[1:]]
+    pf = run.particles_final
+    assert pf.attrs["units"]["vx"] == "m/s" and list(pf["id"]) == list(range(400))
+    assert run.events is not None and "run_end" in set(run.events["kind"])
+    assert "series" in run._repr_html_()
+    with pytest.raises(FileNotFoundError, match="not a run folder"):
+        granum.read(cli_run / "checkpoints")
