@@ -25,6 +25,7 @@ import numpy as np
 from . import _core
 from ._errors import BlowUpError, FileFormatError, InputError
 from ._read import Run, read, read_table
+from ._sweep import grid_points, sweep
 
 __all__ = [
     "Case",
@@ -37,6 +38,8 @@ __all__ = [
     "read",
     "read_table",
     "Run",
+    "sweep",
+    "grid_points",
     "__version__",
 ]
 

@@ -8,6 +8,7 @@ import numpy as np
 from . import _core
 from ._errors import BlowUpError as BlowUpError, FileFormatError as FileFormatError, InputError as InputError
 from ._read import Run as Run, read as read, read_table as read_table
+from ._sweep import grid_points as grid_points, sweep as sweep
 
 __version__: str
 
