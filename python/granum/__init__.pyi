@@ -5,7 +5,7 @@ from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Union
 
 import numpy as np
 
-from . import _core
+from . import _core as _core
 from ._errors import BlowUpError as BlowUpError, FileFormatError as FileFormatError, InputError as InputError
 from ._read import Run as Run, read as read, read_table as read_table
 from ._sweep import grid_points as grid_points, sweep as sweep
@@ -16,6 +16,8 @@ Overrides = Union[Mapping[str, Any], Sequence[str], None]
 ProgressSink = Callable[[Dict[str, Any]], None]
 StepCallback = Callable[[Simulation], Any]
 StageCallback = Callable[[Simulation, str], Any]
+
+def _set_strings(overrides: Overrides) -> List[str]: ...
 
 class _Stop: ...
 
@@ -51,6 +53,7 @@ class Interrupted(KeyboardInterrupt):
 class Simulation:
     case: Case
     status: str
+    _core: _core.Runner
     def __init__(
         self,
         case: Case,

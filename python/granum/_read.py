@@ -8,7 +8,7 @@ import re
 from pathlib import Path
 from typing import Any, Dict, Optional, Union
 
-import pandas as pd
+import pandas as pd  # type: ignore[import]
 
 _UNIT = re.compile(r"^(?P<name>.*\S)\s*\[(?P<unit>[^\]]*)\]$")
 # particles_final.csv writes its units in docs/output.md, not in its header

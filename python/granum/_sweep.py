@@ -17,31 +17,29 @@ import re
 import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Callable, Dict, List, Mapping, Optional, Sequence, Union
+import collections.abc as _abc
+from typing import Any, Callable, Dict, List, Optional, Union
 
-import pandas as pd
+import pandas as pd  # type: ignore[import]
 
 from . import _core
 
-if TYPE_CHECKING:
-    from . import Case
-
-Grid = Union[Mapping[str, Sequence[Any]], Sequence[Mapping[str, Any]]]
+Grid = Union[_abc.Mapping[str, _abc.Sequence[Any]], _abc.Sequence[_abc.Mapping[str, Any]]]
 
 
 def grid_points(grid: Grid) -> List[Dict[str, Any]]:
     """{key: [values]} -> the Cartesian product as dicts (the first key varies slowest); a list of
     dicts is taken as the points themselves."""
-    if isinstance(grid, Mapping):
+    if isinstance(grid, _abc.Mapping):
         keys = list(grid)
         for k in keys:
-            if isinstance(grid[k], (str, bytes)) or not isinstance(grid[k], Sequence):
+            if isinstance(grid[k], (str, bytes)) or not isinstance(grid[k], _abc.Sequence):
                 raise TypeError(f"grid[{k!r}]: expected a list of values")
         return [dict(zip(keys, vals)) for vals in itertools.product(*(grid[k] for k in keys))]
     return [dict(p) for p in grid]
 
 
-def _name(k: int, point: Mapping[str, Any]) -> str:
+def _name(k: int, point: _abc.Mapping[str, Any]) -> str:
     words = [f"{key.split('.')[-1]}={_core.toml_value(v)}" for key, v in point.items()]
     stem = re.sub(r"[^A-Za-z0-9=._-]+", "_", "_".join(words))[:80]
     return f"run{k:04d}_{stem}" if stem else f"run{k:04d}"
@@ -77,15 +75,15 @@ def _run_one(text: str, path: str, sets: List[str], out: str, threads: int, reco
 
 
 def sweep(
-    case: "Case",
+    case: Any,
     grid: Grid,
     workers: int = 1,
     out: Union[str, os.PathLike[str]] = "runs/sweep",
     threads: int = 1,
     retry_failed: bool = False,
-    measure: Optional[Callable[[Any], Mapping[str, Any]]] = None,
+    measure: Optional[Callable[[Any], _abc.Mapping[str, Any]]] = None,
 ) -> pd.DataFrame:
-    """Runs ``case`` at every point of ``grid`` ({"material.glass.friction": [0.3, 0.5]}, or a list
+    """Runs ``case`` (a granum.Case) at every point of ``grid`` ({"material.glass.friction": [0.3, 0.5]}, or a list
     of override dicts) on ``workers`` processes of ``threads`` OpenMP threads each; returns one row
     per point: the point's values, ``run`` (its folder), ``status`` (completed, incomplete or
     failed), ``message``, ``time`` [s], ``steps``, ``wall_seconds``, ``redone`` (False when an

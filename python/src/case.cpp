@@ -51,8 +51,8 @@ std::unique_ptr<toml::node> to_node(const py::handle& v, const std::string& key)
   }
   if (py::hasattr(v, "__index__")) {
     try {
-      return std::make_unique<toml::value<std::int64_t>>(py::reinterpret_steal<py::object>(PyNumber_Index(v.ptr()))
-                                                             .cast<std::int64_t>());
+      return std::make_unique<toml::value<std::int64_t>>(
+          py::reinterpret_steal<py::object>(PyNumber_Index(v.ptr())).cast<std::int64_t>());
     } catch (const py::cast_error&) {
       throw py::value_error(fmt::format("{} = {}: an integer beyond 64 bits", key, py::repr(v).cast<std::string>()));
     }
@@ -89,7 +89,10 @@ void bind_case(py::module_& m) {
 
   py::class_<Case>(m, "Case")
       .def_static(
-          "load", [](const std::string& path, const std::vector<std::string>& sets) { return Case{app::load_case(path, sets)}; },
+          "load",
+          [](const std::string& path, const std::vector<std::string>& sets) {
+            return Case{app::load_case(path, sets)};
+          },
           py::arg("path"), py::arg("sets"))
       .def_static(
           "parse",

@@ -6,8 +6,8 @@
 #include <omp.h>
 #include <algorithm>
 #include <csignal>
-#include <utility>
 #include <optional>
+#include <utility>
 
 #include <fmt/format.h>
 #include <pybind11/functional.h>

@@ -144,17 +144,19 @@ std::string check_report(const CaseConfig& c, BuiltCase& b) {
   for (std::size_t k = 0; k < sim.particles().n_owned(); ++k) mass += sim.particles().mass[k];
   o += fmt::sprintf("case:            %s%s\n", c.path.c_str(), c.title.empty() ? "" : (" (" + c.title + ")").c_str());
   o += fmt::sprintf("grains:          %zu at the start, %lld over all sources\n", sim.particles().n_owned(),
-              static_cast<long long>(b.planned_particles));
+                    static_cast<long long>(b.planned_particles));
   o += fmt::sprintf("total mass:      %.6g kg (at the start)\n", mass);
   for (const auto& s : c.sources)
     if (s.kind == SourceKind::granule)
-      o += fmt::sprintf("granule:         %s: D = %.6g m, porosity %.4g, %s primaries; built by `granum run`, not by check\n",
-                  s.where.c_str(), s.granule.diameter, s.granule.porosity,
-                  s.granule.count > 0 ? std::to_string(s.granule.count).c_str() : "drawn");
-  o += fmt::sprintf("materials:       %d; walls: %zu; contact law: %s (normal %s, damping %s, tangential %s, rolling %s)\n",
-              sim.materials().size(), sim.walls().size(), c.preset.c_str(), contact::to_string(c.law.normal).c_str(),
-              contact::to_string(c.law.damping).c_str(), contact::to_string(c.law.tangential).c_str(),
-              contact::to_string(c.law.rolling).c_str());
+      o += fmt::sprintf(
+          "granule:         %s: D = %.6g m, porosity %.4g, %s primaries; built by `granum run`, not by check\n",
+          s.where.c_str(), s.granule.diameter, s.granule.porosity,
+          s.granule.count > 0 ? std::to_string(s.granule.count).c_str() : "drawn");
+  o += fmt::sprintf(
+      "materials:       %d; walls: %zu; contact law: %s (normal %s, damping %s, tangential %s, rolling %s)\n",
+      sim.materials().size(), sim.walls().size(), c.preset.c_str(), contact::to_string(c.law.normal).c_str(),
+      contact::to_string(c.law.damping).c_str(), contact::to_string(c.law.tangential).c_str(),
+      contact::to_string(c.law.rolling).c_str());
   for (const auto& line : pair_table_text(pair_table(c, sim))) o += fmt::sprintf("  %s\n", line.c_str());
   o += fmt::sprintf("Rayleigh step:   %.6g s (smallest grain)\n", b.dt_rayleigh);
   o += fmt::sprintf("time step:       %.6g s = %.3g dt_Rayleigh\n", b.dt, b.dt / b.dt_rayleigh);
@@ -186,7 +188,7 @@ std::string check_report(const CaseConfig& c, BuiltCase& b) {
     bound = bound < 0 || n_max < 0 ? -1 : bound + n_max;
     upper = upper || bounded;
     o += fmt::sprintf("stage %zu:         %s%s ends %s; %s\n", k + 1, s.name.c_str(),
-                s.kind.empty() ? "" : (" [" + s.kind + "]").c_str(), describe_end(s).c_str(), text.c_str());
+                      s.kind.empty() ? "" : (" [" + s.kind + "]").c_str(), describe_end(s).c_str(), text.c_str());
   }
   for (const auto& l : c.lab_tests) o += fmt::sprintf("%s", l->check_text().c_str());
   for (const auto& w : b.warnings) o += fmt::sprintf("warning:         %s\n", w.c_str());
@@ -207,10 +209,11 @@ std::string check_report(const CaseConfig& c, BuiltCase& b) {
     if (later && b.planned_particles > 0 &&
         std::any_of(c.sources.begin(), c.sources.end(), [](const auto& s) { return s.pour; }))
       source += "; the pour counted at its full grain count";
-    o += fmt::sprintf("estimated time:  %s%s%s for %.0f grains at %.3g s per grain-step (%d threads; %s)\n", qual,
-                format_duration(steps * grains * cost).c_str(),
-                bound_text.empty() ? "" : fmt::format(" (at most {})", format_duration(bound * grains * cost)).c_str(),
-                grains, cost, omp_get_max_threads(), source.c_str());
+    o += fmt::sprintf(
+        "estimated time:  %s%s%s for %.0f grains at %.3g s per grain-step (%d threads; %s)\n", qual,
+        format_duration(steps * grains * cost).c_str(),
+        bound_text.empty() ? "" : fmt::format(" (at most {})", format_duration(bound * grains * cost)).c_str(), grains,
+        cost, omp_get_max_threads(), source.c_str());
   }
   // the granule builds `granum run` does first (check does not build): bounded by max_steps
   const bool granules =
