@@ -216,8 +216,34 @@ class Simulation:
     ) -> None:
         if not isinstance(case, Case):
             raise TypeError(f"case: expected a granum.Case, got {type(case).__name__}")
+        core = _core.Runner(case._core, "" if out is None else os.fspath(out), int(threads), int(poll_every))
+        self._setup(case, core, progress)
+
+    @classmethod
+    def restart(
+        cls,
+        checkpoint: Union[str, os.PathLike[str]],
+        out: Union[str, os.PathLike[str], None] = None,
+        threads: int = 0,
+        progress: Union[bool, ProgressSink, None] = None,
+        poll_every: int = 100,
+        accept_changed: bool = False,
+    ) -> "Simulation":
+        """Continues a run from a checkpoint (or the newest in a run folder), as ``granum restart``
+        does: the case text and overrides stored in it, the folder's outputs up to its step, bitwise
+        the run it continues. ``out``: another folder (default: the checkpoint's run folder)."""
+        core = _core.Runner.restart(
+            os.fspath(checkpoint), "" if out is None else os.fspath(out), int(threads), int(poll_every),
+            bool(accept_changed),
+        )
+        self = cls.__new__(cls)
+        self._setup(Case(core.case()), core, progress)
+        self._started = True  # its stage began before the checkpoint
+        return self
+
+    def _setup(self, case: Case, core: _core.Runner, progress: Union[bool, ProgressSink, None]) -> None:
         self.case = case
-        self._core = _core.Runner(case._core, "" if out is None else os.fspath(out), int(threads), int(poll_every))
+        self._core = core
         if progress is None:
             progress = sys.stderr.isatty() or "ipykernel" in sys.modules
         self._progress: Optional[ProgressSink]

@@ -62,6 +62,16 @@ class Simulation:
         progress: Union[bool, ProgressSink, None] = None,
         poll_every: int = 100,
     ) -> None: ...
+    @classmethod
+    def restart(
+        cls,
+        checkpoint: Union[str, os.PathLike[str]],
+        out: Union[str, os.PathLike[str], None] = None,
+        threads: int = 0,
+        progress: Union[bool, ProgressSink, None] = None,
+        poll_every: int = 100,
+        accept_changed: bool = False,
+    ) -> Simulation: ...
     def on_step(self, fn: StepCallback, every: int = 1) -> StepCallback: ...
     def on_stage_start(self, fn: StageCallback) -> StageCallback: ...
     def on_stage_end(self, fn: StageCallback) -> StageCallback: ...

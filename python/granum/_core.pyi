@@ -29,6 +29,9 @@ class Case:
 
 class Runner:
     def __init__(self, case: Case, out: str, threads: int, poll_every: int) -> None: ...
+    @staticmethod
+    def restart(checkpoint: str, out: str, threads: int, poll_every: int, accept_changed: bool) -> Runner: ...
+    def case(self) -> Case: ...
     def advance(
         self,
         steps: Optional[int],

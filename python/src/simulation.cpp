@@ -16,7 +16,11 @@
 
 #include "bindings.hpp"
 #include "granum/app/case_builder.hpp"
+#include "granum/app/case_parser.hpp"
+#include "granum/app/commands.hpp"
 #include "granum/app/restart_guard.hpp"
+#include "granum/app/runner_state.hpp"
+#include "granum/io/checkpoint.hpp"
 #include "granum/app/runner.hpp"
 #include "granum/core/error.hpp"
 
@@ -76,16 +80,56 @@ class Runner {
       b = app::build_case(*c_);
     }
     app::remove_stale_temporaries(dir);  // a killed run's NAME.tmpPID files
-    app::RunOptions o;
-    o.out = dir;
-    o.command_line = "python: granum.Simulation(" + c_->path + ")";
+    app::RunOptions o = options(dir, poll_every);
     o.inputs = app::case_inputs(*c_);
-    o.stop_every = std::max<std::int64_t>(1, poll_every);
-    o.stop = [this] { return stop_test(); };
-    o.progress = [this](const app::ProgressInfo& p) { progress(p); };
-    o.message = [this](const std::string& m) { message(m); };
     r_ = std::make_unique<app::Runner>(*c_, std::move(b), o);
   }
+
+  // `granum restart CHECKPOINT [--out DIR] [--accept-changed]` (commands.cpp, cmd_restart) without
+  // --set: the case text and overrides stored in the checkpoint, its folder's outputs taken up to
+  // its step, the run continued bitwise.
+  static std::unique_ptr<Runner> restart(const std::string& checkpoint, const std::string& out, int threads,
+                                         std::int64_t poll_every, bool accept_changed) {
+    const fs::path ckpt = app::find_checkpoint(checkpoint);
+    const io::CheckpointMeta meta = io::read_checkpoint_meta(ckpt);
+    std::vector<std::string> changed;
+    if (meta.has_inputs) changed = app::changed_inputs(meta.inputs);
+    if (!changed.empty() && !accept_changed) {
+      std::string all;
+      for (const auto& c : changed) all += "\n  " + c;
+      throw InputError(fmt::format(
+          "{}: cannot continue this run: an input changed since it began:{}\n  restore the file, or pass "
+          "accept_changed=True to continue with the files as they are now",
+          ckpt.string(), all));
+    }
+    const std::string case_path = meta.has_inputs && !meta.inputs.empty() ? meta.inputs[0].path : meta.case_path;
+    auto self = std::unique_ptr<Runner>(new Runner());
+    self->c_ = std::make_unique<app::CaseConfig>(app::parse_case(meta.case_text, case_path, meta.overrides));
+    app::CaseConfig& c = *self->c_;
+    c.simulation.seed = meta.seed;
+    if (threads > 0) c.simulation.threads = threads;
+    if (c.simulation.threads > 0) omp_set_num_threads(c.simulation.threads);
+    app::BuiltCase b = app::build_case(c, app::BuildOptions{false});
+    io::restore_checkpoint(ckpt, *b.sim);
+    const fs::path from = app::run_folder_of(ckpt);
+    const fs::path dir = out.empty() ? from : fs::path(out);
+    const auto later = app::later_checkpoints(dir, b.sim->step_count());
+    if (!later.empty())
+      throw InputError(fmt::format(
+          "{}: {} holds a later checkpoint ({}) of this run; continuing from step {} there would overwrite the later "
+          "part of the run. Restart from the newest checkpoint, or give out=NEW_DIR",
+          ckpt.string(), dir.string(), later.back().filename().string(), b.sim->step_count()));
+    app::remove_stale_temporaries(dir);
+    app::RunOptions o = self->options(dir, poll_every);
+    o.inputs = app::case_inputs(c);
+    if (meta.has_inputs && !meta.inputs.empty()) o.inputs[0].path = meta.inputs[0].path;
+    self->r_ = std::make_unique<app::Runner>(c, std::move(b), o);
+    self->r_->resume(app::decode_runner_state(meta.runner_state), from, ckpt);
+    for (const auto& m : changed) self->message("warning: accept_changed: " + m);
+    return self;
+  }
+
+  Case case_config() const { return Case{*c_}; }
 
   // Runs until the end, or until `steps` more steps, or until stage index `until_stage` has ended,
   // or (stage_change) until the stage changes; returns the outcome's name.
@@ -233,6 +277,19 @@ class Runner {
   bool done() const { return done_; }
 
  private:
+  Runner() = default;
+
+  app::RunOptions options(const fs::path& dir, std::int64_t poll_every) {
+    app::RunOptions o;
+    o.out = dir;
+    o.command_line = "python: granum.Simulation(" + c_->path + ")";
+    o.stop_every = std::max<std::int64_t>(1, poll_every);
+    o.stop = [this] { return stop_test(); };
+    o.progress = [this](const app::ProgressInfo& p) { progress(p); };
+    o.message = [this](const std::string& m) { message(m); };
+    return o;
+  }
+
   // With the GIL: Python's signal handlers run here; KeyboardInterrupt (or any exception they
   // raise) stops the run with a checkpoint, as SIGINT does `granum run`.
   int stop_test() {
@@ -284,6 +341,9 @@ void bind_simulation(py::module_& m) {
   py::class_<Runner>(m, "Runner")
       .def(py::init<const Case&, const std::string&, int, std::int64_t>(), py::arg("case"), py::arg("out"),
            py::arg("threads"), py::arg("poll_every"))
+      .def_static("restart", &Runner::restart, py::arg("checkpoint"), py::arg("out"), py::arg("threads"),
+                  py::arg("poll_every"), py::arg("accept_changed"))
+      .def("case", &Runner::case_config)
       .def("advance", &Runner::advance, py::arg("steps"), py::arg("until_stage"), py::arg("stage_change"),
            py::arg("progress"), py::arg("message"))
       .def("interrupt", &Runner::interrupt)

@@ -14,6 +14,8 @@ from pathlib import Path
 
 import pytest
 
+import granum
+
 SRC = Path(os.environ["GRANUM_SOURCE_DIR"])
 CASE = SRC / "tests" / "program" / "cases" / "restart.toml"
 GRANUM = os.environ["GRANUM_BIN"]
@@ -75,6 +77,13 @@ def test_sigint_checkpoint_and_bitwise_restart(tmp_path, where):
     events = (out / "events.csv").read_text()
     assert "interrupted" in events and "SIGINT" in events
     assert not (out / "particles_final.csv").exists()
+    # from Python, into another folder: the same continuation
+    again = tmp_path / "py_restarted"
+    sim = granum.Simulation.restart(ckpt, out=again, threads=1, progress=False)
+    assert sim.step_count == int(words[words.index("STEP") + 1]) and sim.status == "ready"
+    assert sim.run() == "completed"
+    for name in ("particles_final.csv", "series.csv"):
+        assert filecmp.cmp(ref / name, again / name, shallow=False), f"{name} differs after Simulation.restart"
     r = subprocess.run([GRANUM, "restart", str(ckpt), "-q", "--threads", "1"], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     for name in ("particles_final.csv", "series.csv"):
