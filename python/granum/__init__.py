@@ -31,6 +31,7 @@ __all__ = [
     "Case",
     "Simulation",
     "Interrupted",
+    "ParticleView",
     "InputError",
     "BlowUpError",
     "FileFormatError",
@@ -407,6 +408,18 @@ class Simulation:
         [m/s], displacement [m], force [N] and torque [N m] of the grains on it, contacts."""
         return _read_only(self._core.walls())
 
+    def view(self) -> "ParticleView":
+        """Zero-copy, read-only arrays over the engine's memory (id, radius, mass, x, v, omega,
+        force, torque), in the store's slot order, not id order (``view["id"]`` maps them). While
+        any of them is alive, run() and step() refuse (RuntimeError): the engine moves and
+        reorders that memory. Use it as ``with sim.view() as v: ...``, or ``del`` the arrays."""
+        return ParticleView(self._core.view(), self._core)
+
+    @property
+    def views_alive(self) -> int:
+        """How many view() results still hold arrays over the engine's memory."""
+        return self._core.views_alive
+
     def contacts(self) -> Dict[str, np.ndarray]:
         """The touching grain pairs of the last step, by (id_i, id_j), id_i < id_j: overlap [m],
         force [N] on grain id_i (n x 3); copies, read-only."""
@@ -439,6 +452,20 @@ class Simulation:
             f"t = {self.time:.6g} s, step {self.step_count}, stage {escape(self.stage_name) or '(done)'}, "
             f"out <code>{escape(self.out)}</code>"
         )
+
+
+class ParticleView(Dict[str, np.ndarray]):
+    """The result of Simulation.view(): a dict of read-only arrays over the engine's memory; leaving
+    its ``with`` block empties it (arrays taken out of it stay alive, and still block the run)."""
+
+    def __init__(self, arrays: Dict[str, np.ndarray], core: Any) -> None:
+        super().__init__(arrays)
+
+    def __enter__(self) -> "ParticleView":
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.clear()
 
 
 def _print_message(m: str) -> None:

@@ -6,6 +6,7 @@
 #include <omp.h>
 #include <algorithm>
 #include <csignal>
+#include <memory>
 #include <optional>
 #include <utility>
 
@@ -19,10 +20,10 @@
 #include "granum/app/case_parser.hpp"
 #include "granum/app/commands.hpp"
 #include "granum/app/restart_guard.hpp"
-#include "granum/app/runner_state.hpp"
-#include "granum/io/checkpoint.hpp"
 #include "granum/app/runner.hpp"
+#include "granum/app/runner_state.hpp"
 #include "granum/core/error.hpp"
+#include "granum/io/checkpoint.hpp"
 
 namespace granum::python {
 
@@ -97,10 +98,10 @@ class Runner {
     if (!changed.empty() && !accept_changed) {
       std::string all;
       for (const auto& c : changed) all += "\n  " + c;
-      throw InputError(fmt::format(
-          "{}: cannot continue this run: an input changed since it began:{}\n  restore the file, or pass "
-          "accept_changed=True to continue with the files as they are now",
-          ckpt.string(), all));
+      throw InputError(
+          fmt::format("{}: cannot continue this run: an input changed since it began:{}\n  restore the file, or pass "
+                      "accept_changed=True to continue with the files as they are now",
+                      ckpt.string(), all));
     }
     const std::string case_path = meta.has_inputs && !meta.inputs.empty() ? meta.inputs[0].path : meta.case_path;
     auto self = std::unique_ptr<Runner>(new Runner());
@@ -131,11 +132,57 @@ class Runner {
 
   Case case_config() const { return Case{*c_}; }
 
+  // Zero-copy, read-only arrays over the engine's own memory, in slot order (with "id" to map
+  // them), for the owned grains. While any of them is alive the run refuses to advance: the engine
+  // moves, reorders and reallocates that memory at every step and neighbour rebuild.
+  static py::dict view(py::object self_obj) {
+    Runner& self = self_obj.cast<Runner&>();
+    const auto& p = self.r_->sim().particles();
+    const auto n = static_cast<py::ssize_t>(p.n_owned());
+    struct Guard {
+      std::shared_ptr<int> alive;
+      py::object owner;  // keeps the Runner (and its memory) alive as long as a view is
+    };
+    ++*self.views_;
+    auto* g = new Guard{self.views_, self_obj};
+    py::capsule base(g, [](void* q) {
+      auto* gg = static_cast<Guard*>(q);
+      --*gg->alive;
+      delete gg;
+    });
+    static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles for a view");
+    auto make = [&](const double* data, bool vec) {
+      py::array a = vec ? py::array(py::dtype::of<double>(), {n, py::ssize_t{3}}, {}, data, base)
+                        : py::array(py::dtype::of<double>(), {n}, {}, data, base);
+      a.attr("flags").attr("writeable") = false;
+      return a;
+    };
+    py::dict d;
+    py::array id(py::dtype::of<std::int64_t>(), {n}, {}, p.id.data(), base);
+    id.attr("flags").attr("writeable") = false;
+    d["id"] = id;
+    d["radius"] = make(p.radius.data(), false);
+    d["mass"] = make(p.mass.data(), false);
+    d["x"] = make(&p.x.data()->x, true);
+    d["v"] = make(&p.v.data()->x, true);
+    d["omega"] = make(&p.omega.data()->x, true);
+    d["force"] = make(&p.force.data()->x, true);
+    d["torque"] = make(&p.torque.data()->x, true);
+    return d;
+  }
+
+  int views_alive() const { return *views_; }
+
   // Runs until the end, or until `steps` more steps, or until stage index `until_stage` has ended,
   // or (stage_change) until the stage changes; returns the outcome's name.
   std::string advance(std::optional<std::int64_t> steps, std::optional<std::size_t> until_stage, bool stage_change,
                       py::object progress, py::object message) {
     if (done_) throw std::runtime_error(fmt::format("the run has ended ({}); start a new Simulation", done_name_));
+    if (*views_ > 0)
+      throw std::runtime_error(fmt::format(
+          "{} view(s) of the particles (Simulation.view()) are alive: the run cannot advance while they point into "
+          "the engine's memory; delete them (del v) or leave their `with` block, or use the copies of particles()",
+          *views_));
     progress_cb_ = std::move(progress);
     message_cb_ = std::move(message);
     error_.reset();
@@ -335,6 +382,7 @@ class Runner {
   std::optional<py::error_already_set> error_;
   bool done_ = false;
   std::string done_name_;
+  std::shared_ptr<int> views_ = std::make_shared<int>(0);  // views alive (view())
 };
 
 void bind_simulation(py::module_& m) {
@@ -347,6 +395,8 @@ void bind_simulation(py::module_& m) {
       .def("advance", &Runner::advance, py::arg("steps"), py::arg("until_stage"), py::arg("stage_change"),
            py::arg("progress"), py::arg("message"))
       .def("interrupt", &Runner::interrupt)
+      .def("view", &Runner::view)
+      .def_property_readonly("views_alive", &Runner::views_alive)
       .def("particles", &Runner::particles)
       .def("walls", &Runner::walls)
       .def("contacts", &Runner::contacts)

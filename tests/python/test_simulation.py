@@ -160,3 +160,26 @@ def test_read_run_folder(cli_run):
     assert "series" in run._repr_html_()
     with pytest.raises(FileNotFoundError, match="not a run folder"):
         granum.read(cli_run / "checkpoints")
+
+
+def test_views_are_zero_copy_read_only_and_block_the_run(tmp_path):
+    sim = granum.Simulation(granum.Case.load(POUR), out=tmp_path, threads=1, progress=False)
+    sim.step(200)
+    copies = sim.particles()
+    with sim.view() as v:
+        order = np.argsort(v["id"])
+        for k in ("radius", "mass", "x", "v", "omega", "force", "torque"):
+            assert np.array_equal(v[k][order], copies[k]), k  # the same values, in slot order
+            assert not v[k].flags.writeable and not v[k].flags.owndata
+            with pytest.raises(ValueError):
+                v[k].flags.writeable = True
+        assert sim.views_alive == 1
+        with pytest.raises(RuntimeError, match="view"):
+            sim.step()
+        assert sim.step_count == 200
+    assert sim.views_alive == 0
+    x = sim.view()["x"]  # an array kept beyond its dict still blocks
+    with pytest.raises(RuntimeError, match="view"):
+        sim.run()
+    del x
+    assert sim.step(10) == "paused" and sim.step_count == 210
