@@ -193,6 +193,7 @@ def _progress_line(p: Dict[str, Any]) -> str:
 
 
 StepCallback = Callable[["Simulation"], Any]
+SeriesColumn = Callable[["Simulation"], float]
 StageCallback = Callable[["Simulation", str], Any]
 
 
@@ -204,7 +205,8 @@ class Simulation:
     ``progress``: True (a live line in a notebook or terminal), False, or a callable given a dict
     (stage, fraction, time, step, steps_per_second, eta_seconds, quantity); default: True when
     interactive. ``poll_every``: steps between two visits of Python (Ctrl-C, progress) while the
-    engine runs without the GIL.
+    engine runs without the GIL. ``series``: extra series.csv columns computed in Python,
+    {"name [unit]": fn(sim) -> float}, after the engine's, at every series row.
     """
 
     def __init__(
@@ -214,11 +216,27 @@ class Simulation:
         threads: int = 0,
         progress: Union[bool, ProgressSink, None] = None,
         poll_every: int = 100,
+        series: Optional[Mapping[str, SeriesColumn]] = None,
     ) -> None:
         if not isinstance(case, Case):
             raise TypeError(f"case: expected a granum.Case, got {type(case).__name__}")
-        core = _core.Runner(case._core, "" if out is None else os.fspath(out), int(threads), int(poll_every))
+        names, row = self._series(series)
+        core = _core.Runner(case._core, "" if out is None else os.fspath(out), int(threads), int(poll_every), names, row)
         self._setup(case, core, progress)
+
+    def _series(self, series: Optional[Mapping[str, SeriesColumn]]) -> tuple[List[str], Any]:
+        """The Python series.csv columns: their headers and the callable of one row's values."""
+        if not series:
+            return [], None
+        names = [str(k) for k in series]
+        for n in names:
+            if not n or any(ch in n for ch in ',"\n\r'):
+                raise ValueError(f"series column {n!r}: expected a name without commas, quotes or newlines, e.g. 'h [m]'")
+        fns = list(series.values())
+        for n, fn in zip(names, fns):
+            if not callable(fn):
+                raise TypeError(f"series column {n!r}: expected a callable fn(sim) -> float")
+        return names, lambda: [float(fn(self)) for fn in fns]
 
     @classmethod
     def restart(
@@ -229,15 +247,18 @@ class Simulation:
         progress: Union[bool, ProgressSink, None] = None,
         poll_every: int = 100,
         accept_changed: bool = False,
+        series: Optional[Mapping[str, SeriesColumn]] = None,
     ) -> "Simulation":
         """Continues a run from a checkpoint (or the newest in a run folder), as ``granum restart``
         does: the case text and overrides stored in it, the folder's outputs up to its step, bitwise
-        the run it continues. ``out``: another folder (default: the checkpoint's run folder)."""
+        the run it continues. ``out``: another folder (default: the checkpoint's run folder);
+        ``series``: the Python series columns of the run, the same as it began with."""
+        self = cls.__new__(cls)
+        names, row = self._series(series)
         core = _core.Runner.restart(
             os.fspath(checkpoint), "" if out is None else os.fspath(out), int(threads), int(poll_every),
-            bool(accept_changed),
+            bool(accept_changed), names, row,
         )
-        self = cls.__new__(cls)
         self._setup(Case(core.case()), core, progress)
         self._started = True  # its stage began before the checkpoint
         return self

@@ -15,6 +15,7 @@ __version__: str
 Overrides = Union[Mapping[str, Any], Sequence[str], None]
 ProgressSink = Callable[[Dict[str, Any]], None]
 StepCallback = Callable[[Simulation], Any]
+SeriesColumn = Callable[[Simulation], float]
 StageCallback = Callable[[Simulation, str], Any]
 
 def _set_strings(overrides: Overrides) -> List[str]: ...
@@ -66,6 +67,7 @@ class Simulation:
         threads: int = 0,
         progress: Union[bool, ProgressSink, None] = None,
         poll_every: int = 100,
+        series: Optional[Mapping[str, SeriesColumn]] = None,
     ) -> None: ...
     @classmethod
     def restart(
@@ -76,6 +78,7 @@ class Simulation:
         progress: Union[bool, ProgressSink, None] = None,
         poll_every: int = 100,
         accept_changed: bool = False,
+        series: Optional[Mapping[str, SeriesColumn]] = None,
     ) -> Simulation: ...
     def on_step(self, fn: StepCallback, every: int = 1) -> StepCallback: ...
     def on_stage_start(self, fn: StageCallback) -> StageCallback: ...

@@ -28,9 +28,25 @@ class Case:
     def check(self) -> str: ...
 
 class Runner:
-    def __init__(self, case: Case, out: str, threads: int, poll_every: int) -> None: ...
+    def __init__(
+        self,
+        case: Case,
+        out: str,
+        threads: int,
+        poll_every: int,
+        series: List[str],
+        series_row: Optional[Callable[[], List[float]]],
+    ) -> None: ...
     @staticmethod
-    def restart(checkpoint: str, out: str, threads: int, poll_every: int, accept_changed: bool) -> Runner: ...
+    def restart(
+        checkpoint: str,
+        out: str,
+        threads: int,
+        poll_every: int,
+        accept_changed: bool,
+        series: List[str],
+        series_row: Optional[Callable[[], List[float]]],
+    ) -> Runner: ...
     def case(self) -> Case: ...
     def advance(
         self,

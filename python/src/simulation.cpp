@@ -6,6 +6,7 @@
 #include <omp.h>
 #include <algorithm>
 #include <csignal>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -69,8 +70,9 @@ py::array_t<T> scalar_array(const std::vector<U>& v, const std::vector<index_t>&
 
 class Runner {
  public:
-  Runner(const Case& pc, const std::string& out, int threads, std::int64_t poll_every)
-      : c_(std::make_unique<app::CaseConfig>(pc.c)) {
+  Runner(const Case& pc, const std::string& out, int threads, std::int64_t poll_every, std::vector<std::string> series,
+         py::object series_row)
+      : c_(std::make_unique<app::CaseConfig>(pc.c)), series_row_(std::move(series_row)) {
     if (threads > 0) c_->simulation.threads = threads;
     if (c_->simulation.threads > 0) omp_set_num_threads(c_->simulation.threads);
     fs::path dir = out;
@@ -81,7 +83,7 @@ class Runner {
       b = app::build_case(*c_);
     }
     app::remove_stale_temporaries(dir);  // a killed run's NAME.tmpPID files
-    app::RunOptions o = options(dir, poll_every);
+    app::RunOptions o = options(dir, poll_every, std::move(series));
     o.inputs = app::case_inputs(*c_);
     r_ = std::make_unique<app::Runner>(*c_, std::move(b), o);
   }
@@ -90,7 +92,8 @@ class Runner {
   // --set: the case text and overrides stored in the checkpoint, its folder's outputs taken up to
   // its step, the run continued bitwise.
   static std::unique_ptr<Runner> restart(const std::string& checkpoint, const std::string& out, int threads,
-                                         std::int64_t poll_every, bool accept_changed) {
+                                         std::int64_t poll_every, bool accept_changed, std::vector<std::string> series,
+                                         py::object series_row) {
     const fs::path ckpt = app::find_checkpoint(checkpoint);
     const io::CheckpointMeta meta = io::read_checkpoint_meta(ckpt);
     std::vector<std::string> changed;
@@ -105,6 +108,7 @@ class Runner {
     }
     const std::string case_path = meta.has_inputs && !meta.inputs.empty() ? meta.inputs[0].path : meta.case_path;
     auto self = std::unique_ptr<Runner>(new Runner());
+    self->series_row_ = std::move(series_row);
     self->c_ = std::make_unique<app::CaseConfig>(app::parse_case(meta.case_text, case_path, meta.overrides));
     app::CaseConfig& c = *self->c_;
     c.simulation.seed = meta.seed;
@@ -121,7 +125,7 @@ class Runner {
           "part of the run. Restart from the newest checkpoint, or give out=NEW_DIR",
           ckpt.string(), dir.string(), later.back().filename().string(), b.sim->step_count()));
     app::remove_stale_temporaries(dir);
-    app::RunOptions o = self->options(dir, poll_every);
+    app::RunOptions o = self->options(dir, poll_every, std::move(series));
     o.inputs = app::case_inputs(c);
     if (meta.has_inputs && !meta.inputs.empty()) o.inputs[0].path = meta.inputs[0].path;
     self->r_ = std::make_unique<app::Runner>(c, std::move(b), o);
@@ -326,8 +330,12 @@ class Runner {
  private:
   Runner() = default;
 
-  app::RunOptions options(const fs::path& dir, std::int64_t poll_every) {
+  app::RunOptions options(const fs::path& dir, std::int64_t poll_every, std::vector<std::string> series) {
     app::RunOptions o;
+    if (!series.empty()) {
+      o.extra_series = std::move(series);
+      o.extra_series_row = [this, n = o.extra_series.size()] { return series_values(n); };
+    }
     o.out = dir;
     o.command_line = "python: granum.Simulation(" + c_->path + ")";
     o.stop_every = std::max<std::int64_t>(1, poll_every);
@@ -366,6 +374,26 @@ class Runner {
     }
   }
 
+  // The values of the Python series columns for one series.csv row, with the GIL; a callable that
+  // raises ends the stretch of steps (its row holds nan) and advance() raises its error.
+  std::string series_values(std::size_t n) {
+    py::gil_scoped_acquire gil;
+    std::string row;
+    std::vector<double> v(n, std::numeric_limits<double>::quiet_NaN());
+    if (!error_) try {
+        const auto got = series_row_().cast<std::vector<double>>();
+        if (got.size() != n) throw py::value_error(fmt::format("series: {} values for {} columns", got.size(), n));
+        v = got;
+      } catch (py::error_already_set& e) {
+        error_ = std::move(e);
+      } catch (const std::exception& e) {
+        PyErr_SetString(PyExc_ValueError, fmt::format("series: {}", e.what()).c_str());
+        error_ = py::error_already_set();
+      }
+    for (double x : v) row += fmt::format(",{:.10g}", x);
+    return row;
+  }
+
   void message(const std::string& m) {
     py::gil_scoped_acquire gil;
     if (message_cb_.is_none() || error_) return;
@@ -378,7 +406,7 @@ class Runner {
 
   std::unique_ptr<app::CaseConfig> c_;  // the Runner refers to it
   std::unique_ptr<app::Runner> r_;
-  py::object progress_cb_ = py::none(), message_cb_ = py::none();
+  py::object progress_cb_ = py::none(), message_cb_ = py::none(), series_row_ = py::none();
   std::optional<py::error_already_set> error_;
   bool done_ = false;
   std::string done_name_;
@@ -387,10 +415,11 @@ class Runner {
 
 void bind_simulation(py::module_& m) {
   py::class_<Runner>(m, "Runner")
-      .def(py::init<const Case&, const std::string&, int, std::int64_t>(), py::arg("case"), py::arg("out"),
-           py::arg("threads"), py::arg("poll_every"))
+      .def(py::init<const Case&, const std::string&, int, std::int64_t, std::vector<std::string>, py::object>(),
+           py::arg("case"), py::arg("out"), py::arg("threads"), py::arg("poll_every"), py::arg("series"),
+           py::arg("series_row"))
       .def_static("restart", &Runner::restart, py::arg("checkpoint"), py::arg("out"), py::arg("threads"),
-                  py::arg("poll_every"), py::arg("accept_changed"))
+                  py::arg("poll_every"), py::arg("accept_changed"), py::arg("series"), py::arg("series_row"))
       .def("case", &Runner::case_config)
       .def("advance", &Runner::advance, py::arg("steps"), py::arg("until_stage"), py::arg("stage_change"),
            py::arg("progress"), py::arg("message"))

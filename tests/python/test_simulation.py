@@ -112,7 +112,7 @@ def test_progress_sink_and_messages(tmp_path, capsys):
     sim.run(until_stage="pour")
     for p in got:
         assert set(p) >= {"stage", "fraction", "time", "step", "steps_per_second", "eta_seconds", "quantity"}
-        assert p["stage"].startswith("pour")
+        assert p["stage"] in ("pour 1/2", "press 2/2")  # the last may come from the step that ended pour
     assert capsys.readouterr().err == ""  # the engine writes nothing to the terminal by itself
 
 
@@ -183,3 +183,38 @@ def test_views_are_zero_copy_read_only_and_block_the_run(tmp_path):
         sim.run()
     del x
     assert sim.step(10) == "paused" and sim.step_count == 210
+
+
+def test_series_columns_from_python(cli_run, tmp_path):
+    top = {"z_top [m]": lambda s: float((s.particles()["x"][:, 2] + s.particles()["radius"]).max())}
+    sim = granum.Simulation(granum.Case.load(POUR), out=tmp_path, threads=1, progress=False, series=top)
+    assert sim.run() == "completed"
+    ours = (tmp_path / "series.csv").read_text().splitlines()
+    cli = (cli_run / "series.csv").read_text().splitlines()
+    assert ours[0] == cli[0] + ",z_top [m]"
+    assert len(ours) == len(cli)
+    for a, b in zip(ours, cli):
+        assert a.rsplit(",", 1)[0] == b  # the engine's columns are the program's, byte for byte
+    run = granum.read(tmp_path)
+    assert run.series.attrs["units"]["z_top"] == "m"
+    pf = run.particles_final
+    assert abs(run.series["z_top"].iloc[-1] - (pf["z"] + pf["radius"]).max()) < 1e-9 * 0.1
+    assert filecmp.cmp(cli_run / "particles_final.csv", tmp_path / "particles_final.csv", shallow=False)
+
+
+def test_series_columns_and_restart(tmp_path):
+    col = {"t2 [s]": lambda s: 2 * s.time}
+    out = tmp_path / "a"
+    sim = granum.Simulation(granum.Case.load(POUR), out=out, threads=1, progress=False, series=col)
+    sim.step(3100)  # past the checkpoint at step 3000
+    ckpt = out / "checkpoints" / "step_000000003000.ckpt"
+    assert ckpt.exists()
+    # the program cannot compute the Python column: it refuses to continue, with a clear message
+    r = subprocess.run([GRANUM, "restart", str(ckpt), "-q", "--out", str(tmp_path / "b")], capture_output=True, text=True)
+    assert r.returncode == 2 and "t2 [s]" in r.stderr and "granum.Simulation.restart" in r.stderr
+    again = granum.Simulation.restart(ckpt, out=tmp_path / "c", threads=1, progress=False, series=col)
+    assert again.run() == "completed"
+    s = granum.read(tmp_path / "c").series
+    assert np.allclose(s["t2"], 2 * s["time"], rtol=1e-9)
+    with pytest.raises(ValueError, match="without commas"):
+        granum.Simulation(granum.Case.load(POUR), out=tmp_path / "d", series={"a,b": lambda s: 0.0})

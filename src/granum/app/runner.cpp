@@ -4,6 +4,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <fstream>
 #include <limits>
 
 #include <fmt/format.h>
@@ -85,6 +86,7 @@ std::string Runner::series_header_all() const {
   std::string h = series_header(*b_.sim);
   for (const auto& l : labs_) h += l->series_header();
   if (c_.bonds) h += bond_series_header();
+  for (const auto& x : o_.extra_series) h += "," + x;
   return h;
 }
 
@@ -143,6 +145,17 @@ void Runner::resume(RunnerState s, const std::filesystem::path& from_dir, const 
       labs_[k]->decode(st_.lab_state[k]);
       labs_[k]->resume(x);
     }
+  }
+  {
+    // a run from Python with its own series columns, continued without them: refused, not mixed
+    std::ifstream in(from_dir / "series.csv");
+    std::string old, ours = series_header_all();
+    if (in && std::getline(in, old) && old.size() > ours.size() && old.compare(0, ours.size() + 1, ours + ",") == 0)
+      throw InputError(fmt::format(
+          "{}: series.csv has the columns {} after the engine's, computed in Python (granum.Simulation(series=...)); "
+          "this continuation would leave them empty: continue it from Python with "
+          "granum.Simulation.restart(CHECKPOINT, series=...) giving the same columns",
+          (from_dir / "series.csv").string(), old.substr(ours.size() + 1)));
   }
   series_.adopt(from_dir / "series.csv", step);
   events_.adopt(from_dir / "events.csv", step);
@@ -435,6 +448,7 @@ void Runner::series_row() {
     for (const auto& l : labs_) row += l->series_columns(x);
   }
   if (c_.bonds) row += bond_series_columns(sim);
+  if (o_.extra_series_row) row += o_.extra_series_row();
   series_.add_row(row);
   track_rows();
 }

@@ -45,6 +45,11 @@ struct RunOptions {
   std::function<void(const ProgressInfo&)> progress;
   // Where warnings and notes go (one line each, without "granum: "): empty, stderr.
   std::function<void(const std::string&)> message;
+  // Extra series.csv columns after the engine's and the lab tests' ("name [unit]"), and a row's
+  // values as ",v1,v2" (Python's: granum.Simulation(series=...)). A continuation of the run must
+  // give the same columns: resume() refuses one that would drop them.
+  std::vector<std::string> extra_series;
+  std::function<std::string()> extra_series_row;
 };
 
 // incomplete: every stage ran, but a lab test did not achieve what it was asked (LabTest::missed);
