@@ -279,6 +279,7 @@ class Simulation:
         self._on_stage_start: List[StageCallback] = []
         self._on_stage_end: List[StageCallback] = []
         self._started = False
+        self._advancing = False
         self.status = "ready"
 
     # ---- callbacks ------------------------------------------------------------------------
@@ -324,6 +325,9 @@ class Simulation:
     def _advance(self, steps: Optional[int], until_stage: Optional[int]) -> str:
         if self._core.done:
             raise RuntimeError(f"the run has ended ({self.status}); start a new Simulation")
+        if self._advancing:
+            raise RuntimeError("run() and step() cannot be called from the run's own callbacks; return granum.STOP")
+        self._advancing = True
         try:
             return self._loop(steps, until_stage)
         except Interrupted:
@@ -333,6 +337,8 @@ class Simulation:
             if not self._core.interrupt():
                 raise
             raise self._interrupted() from e
+        finally:
+            self._advancing = False
 
     def _interrupted(self) -> "Interrupted":
         self.status = "interrupted"

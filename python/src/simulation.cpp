@@ -9,6 +9,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <thread>
 #include <utility>
 
 #include <fmt/format.h>
@@ -141,7 +142,9 @@ class Runner {
   // moves, reorders and reallocates that memory at every step and neighbour rebuild.
   static py::dict view(py::object self_obj) {
     Runner& self = self_obj.cast<Runner&>();
-    const auto& p = self.r_->sim().particles();
+    if (self.running_)  // a view kept by a callback would see the engine move under it
+      throw std::runtime_error("view() is refused while the run steps (in a callback): take copies, particles()");
+    const auto& p = self.ready().sim().particles();
     const auto n = static_cast<py::ssize_t>(p.n_owned());
     struct Guard {
       std::shared_ptr<int> alive;
@@ -182,6 +185,9 @@ class Runner {
   std::string advance(std::optional<std::int64_t> steps, std::optional<std::size_t> until_stage, bool stage_change,
                       py::object progress, py::object message) {
     if (done_) throw std::runtime_error(fmt::format("the run has ended ({}); start a new Simulation", done_name_));
+    if (running_)
+      throw std::runtime_error(
+          "the run is already stepping: run() and step() cannot be called from its callbacks or another thread");
     if (*views_ > 0)
       throw std::runtime_error(fmt::format(
           "{} view(s) of the particles (Simulation.view()) are alive: the run cannot advance while they point into "
@@ -201,10 +207,15 @@ class Runner {
       return stage_change && r_->state().stage != stage0;
     };
     app::RunOutcome res;
-    {
+    running_ = std::this_thread::get_id();
+    try {
       py::gil_scoped_release nogil;
       res = r_->run(pause);
+    } catch (...) {
+      running_.reset();
+      throw;
     }
+    running_.reset();
     progress_cb_ = py::none();
     message_cb_ = py::none();
     if (error_) {  // a callback raised
@@ -221,16 +232,16 @@ class Runner {
 
   // Ctrl-C that came while Python ran between two advance() calls: the checkpoint of a stop.
   bool interrupt() {
-    if (done_ || !r_->under_way()) return false;
+    if (done_ || !ready().under_way()) return false;
     py::gil_scoped_release nogil;
-    r_->interrupt(SIGINT);
+    ready().interrupt(SIGINT);
     done_ = true;
     done_name_ = "interrupted";
     return true;
   }
 
   py::dict particles() const {
-    const auto& p = r_->sim().particles();
+    const auto& p = ready().sim().particles();
     const auto& order = p.by_id();
     py::dict d;
     d["id"] = scalar_array<std::int64_t>(p.id, order);
@@ -247,7 +258,7 @@ class Runner {
   }
 
   py::dict walls() const {
-    const auto& w = r_->sim().walls();
+    const auto& w = ready().sim().walls();
     std::vector<index_t> order(w.size());
     std::vector<Vec3> point, normal, vel, disp, force, torque;
     std::vector<int> contacts;
@@ -276,7 +287,7 @@ class Runner {
   }
 
   py::dict contacts() const {
-    const auto& pc = r_->sim().pair_contacts();
+    const auto& pc = ready().sim().pair_contacts();
     std::vector<index_t> rows;
     for (std::size_t k = 0; k < pc.size(); ++k)
       if (pc.touching[k]) rows.push_back(static_cast<index_t>(k));
@@ -293,7 +304,7 @@ class Runner {
   }
 
   py::dict wall_contacts() const {
-    const auto& wc = r_->sim().wall_contacts();
+    const auto& wc = ready().sim().wall_contacts();
     std::vector<index_t> rows;
     for (std::size_t k = 0; k < wc.size(); ++k)
       if (wc.touching[k]) rows.push_back(static_cast<index_t>(k));
@@ -312,23 +323,35 @@ class Runner {
 
   std::vector<std::string> material_names() const {
     std::vector<std::string> v;
-    const auto& mt = r_->sim().materials();
+    const auto& mt = ready().sim().materials();
     for (int k = 0; k < mt.size(); ++k) v.push_back(mt[k].name);
     return v;
   }
 
-  double time() const { return r_->sim().time(); }
-  std::int64_t step() const { return r_->sim().step_count(); }
-  double dt() const { return r_->sim().dt(); }
-  std::size_t stage() const { return r_->state().stage; }
-  std::string out() const { return r_->state().out_dir; }
-  std::string last_checkpoint() const { return r_->last_checkpoint().string(); }
-  std::string summary() { return r_->summary(); }
-  std::string missed() const { return r_->missed(); }
+  double time() const { return ready().sim().time(); }
+  std::int64_t step() const { return ready().sim().step_count(); }
+  double dt() const { return ready().sim().dt(); }
+  std::size_t stage() const { return ready().state().stage; }
+  std::string out() const { return ready().state().out_dir; }
+  std::string last_checkpoint() const { return ready().last_checkpoint().string(); }
+  std::string summary() { return ready().summary(); }
+  std::string missed() const { return ready().missed(); }
   bool done() const { return done_; }
 
  private:
   Runner() = default;
+
+  // The runner for a look at its state: refused from another thread while the engine steps (the
+  // state changes under it); its own callbacks run between steps and may look.
+  const app::Runner& ready() const {
+    if (running_ && *running_ != std::this_thread::get_id())
+      throw std::runtime_error("the run is stepping in another thread; look at its state between steps");
+    return *r_;
+  }
+  app::Runner& ready() {
+    static_cast<const Runner*>(this)->ready();
+    return *r_;
+  }
 
   app::RunOptions options(const fs::path& dir, std::int64_t poll_every, std::vector<std::string> series) {
     app::RunOptions o;
@@ -411,6 +434,7 @@ class Runner {
   bool done_ = false;
   std::string done_name_;
   std::shared_ptr<int> views_ = std::make_shared<int>(0);  // views alive (view())
+  std::optional<std::thread::id> running_;                 // the thread in advance(), while it steps
 };
 
 void bind_simulation(py::module_& m) {

@@ -218,3 +218,43 @@ def test_series_columns_and_restart(tmp_path):
     assert np.allclose(s["t2"], 2 * s["time"], rtol=1e-9)
     with pytest.raises(ValueError, match="without commas"):
         granum.Simulation(granum.Case.load(POUR), out=tmp_path / "d", series={"a,b": lambda s: 0.0})
+
+
+def test_no_reentry_from_callbacks(tmp_path):
+    sim = granum.Simulation(granum.Case.load(POUR), out=tmp_path, threads=1, progress=False)
+    seen = {}
+
+    def inner(s):  # callbacks run between steps: a look is fine, stepping from inside the run is not
+        seen["n"] = len(s.particles()["id"])
+        with pytest.raises(RuntimeError, match="callbacks"):
+            s.step(1)
+        return granum.STOP
+
+    sim.on_step(inner, every=50)
+    series_view = []
+    top = {"n [-]": lambda s: (series_view.append(pytest.raises(RuntimeError, s.view)), 0.0)[1]}
+    assert sim.step(100) == "paused" and sim.step_count == 50 and seen["n"] == 400
+    sim2 = granum.Simulation(granum.Case.load(POUR), out=tmp_path / "b", threads=1, progress=False, series=top)
+    sim2.step(100)
+    assert len(series_view) >= 1  # a series column callable ran inside the engine's stepping and got no view
+
+
+def test_other_thread_waits_for_steps(tmp_path):
+    import threading
+
+    sim = granum.Simulation(granum.Case.load(POUR), out=tmp_path, threads=1, progress=False, poll_every=10)
+    errors, started = [], threading.Event()
+    sim.on_step(lambda s: started.set(), every=10)
+    t = threading.Thread(target=lambda: sim.step(3000))
+    t.start()
+    started.wait(10)
+    try:
+        for _ in range(200):  # while the other thread steps, its state is refused, never read torn
+            try:
+                sim.particles()
+            except RuntimeError as e:
+                errors.append(str(e))
+    finally:
+        t.join()
+    assert sim.step_count == 3000
+    assert all("another thread" in e for e in errors)
