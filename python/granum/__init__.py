@@ -18,9 +18,12 @@ from __future__ import annotations
 import os
 import sys
 import tomllib
-from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Union
+from typing import TYPE_CHECKING, Any, Callable, Dict, List, Mapping, Optional, Sequence, Union
 
 import numpy as np
+
+if TYPE_CHECKING:
+    import pandas as pd  # type: ignore[import]
 
 from . import _core
 from ._errors import BlowUpError, FileFormatError, InputError
@@ -40,6 +43,7 @@ __all__ = [
     "read_table",
     "Run",
     "sweep",
+    "keys",
     "grid_points",
     "__version__",
 ]
@@ -140,6 +144,26 @@ class Case:
         rows = "".join(f"<li>{escape(s)}</li>" for s in self.stages)
         ov = "".join(f"<li><code>--set {escape(s)}</code></li>" for s in self.overrides) or "<li>none</li>"
         return f"<b>granum case</b> <code>{escape(self.path)}</code><br>stages:<ol>{rows}</ol>overrides:<ul>{ov}</ul>"
+
+
+def keys(section: Optional[str] = None) -> "pd.DataFrame":
+    """The case-file keys, declared once in the engine's key tables (the tables docs/case-file.md
+    and ``granum keys`` print, which the parser reads with): one row per key with its section,
+    table title, type, unit, allowed range, default and meaning; ``section`` selects a section or a
+    group ("simulation", "wall", ...)."""
+    import pandas as pd
+
+    rows = []
+    names = []
+    for t in _core.key_tables():
+        names.append(t["section"])
+        if section is not None and section not in (t["section"], t["group"]):
+            continue
+        for k in t["keys"]:
+            rows.append({"section": t["section"], "table": t["title"], **k})
+    if section is not None and not rows:
+        raise ValueError(f"keys({section!r}): no key table for this section; tables: {', '.join(names)}")
+    return pd.DataFrame(rows)
 
 
 class Interrupted(KeyboardInterrupt):

@@ -11,6 +11,8 @@
 
 #include "bindings.hpp"
 #include "granum/app/case_builder.hpp"
+#include "granum/app/case_keys.hpp"
+#include "granum/app/key_table.hpp"
 #include "granum/app/case_parser.hpp"
 #include "granum/app/check_command.hpp"
 
@@ -86,6 +88,35 @@ void bind_case(py::module_& m) {
         return s.substr(s.find('=') + 2);  // "v = VALUE"
       },
       py::arg("value"), "A value as TOML writes it, for a --set KEY=VALUE override.");
+
+  m.def(
+      "key_tables",
+      [] {
+        py::list out;
+        for (const app::KeyTable* t : app::all_key_tables()) {
+          py::list keys;
+          for (const auto& k : t->keys) {
+            py::dict d;
+            d["key"] = k.name;
+            d["type"] = app::to_string(k.type);
+            d["unit"] = k.unit;
+            d["range"] = k.range.text();
+            d["default"] = k.def ? py::object(py::float_(*k.def)) : py::object(py::none());
+            d["default_text"] = k.default_text;
+            d["doc"] = k.doc;
+            keys.append(d);
+          }
+          py::dict d;
+          d["section"] = t->section;
+          d["title"] = t->title;
+          d["group"] = t->group;
+          d["keys"] = keys;
+          d["markdown"] = t->markdown();
+          out.append(d);
+        }
+        return out;
+      },
+      "Every key table of the case file (app/key_table.hpp), as `granum keys` prints them.");
 
   py::class_<Case>(m, "Case")
       .def_static(

@@ -126,3 +126,17 @@ def test_check_is_the_programs_report():
     py = granum.Case.load(TINY).check()
     # the last lines carry a measured cost; the rest is the same report
     assert cli.splitlines()[:-2] == py.splitlines()[:-2]
+
+
+def test_keys_are_the_programs_tables():
+    cli = subprocess.run([GRANUM, "keys"], capture_output=True, text=True, check=True).stdout
+    tables = granum._core.key_tables()
+    assert "".join(t["markdown"] + "\n" for t in tables) == cli
+    k = granum.keys("simulation").set_index("key")
+    assert k.loc["dt", "unit"] == "s"
+    # every key of a valid case's [simulation] and [[material]] is declared, and nothing else passes
+    d = granum.Case.load(TINY).to_dict()
+    assert set(d["simulation"]) <= set(k.index)
+    assert set(d["material"][0]) <= set(granum.keys("material")["key"])
+    with pytest.raises(ValueError, match="no key table"):
+        granum.keys("nonsense")
