@@ -15,6 +15,7 @@ of ``granum run`` byte for byte), and a checkpoint written from Python continues
 
 from __future__ import annotations
 
+import math
 import os
 import sys
 import tomllib
@@ -300,6 +301,7 @@ class Simulation:
         else:
             self._progress = progress
         self._on_step: List[tuple[int, StepCallback]] = []
+        self._on_time: List[List[Any]] = []  # [every, fn, next time]
         self._on_stage_start: List[StageCallback] = []
         self._on_stage_end: List[StageCallback] = []
         self._started = False
@@ -314,6 +316,14 @@ class Simulation:
         if every < 1:
             raise ValueError(f"every = {every}: expected an integer >= 1")
         self._on_step.append((int(every), fn))
+        return fn
+
+    def on_time(self, fn: StepCallback, every: float) -> StepCallback:
+        """Calls fn(sim) at the first step at or past every multiple of ``every`` [s] of simulated
+        time (within half a step); fn returning granum.STOP pauses the run."""
+        if not every > 0:
+            raise ValueError(f"every = {every}: expected a time > 0 [s]")
+        self._on_time.append([float(every), fn, (math.floor(self.time / every + 1e-9) + 1) * every])
         return fn
 
     def on_stage_start(self, fn: StageCallback) -> StageCallback:
@@ -382,6 +392,9 @@ class Simulation:
             for every, _ in self._on_step:
                 due = every - self.step_count % every
                 chunk = due if chunk is None else min(chunk, due)
+            for _, _, t_next in self._on_time:  # steps to the first step within dt/2 of t_next
+                due = max(1, math.ceil((t_next - self.time) / self.dt - 0.5))
+                chunk = due if chunk is None else min(chunk, due)
             stage0 = self.stage
             res = self._core.advance(chunk, until_stage, stage_change, self._progress, message)
             if res == "interrupted":
@@ -395,6 +408,12 @@ class Simulation:
             for every, fn in self._on_step:
                 if self.step_count % every == 0 and fn(self) is STOP:
                     stop = True
+            for entry in self._on_time:
+                if self.time >= entry[2] - 0.5 * self.dt:
+                    while entry[2] <= self.time + 0.5 * self.dt:
+                        entry[2] += entry[0]
+                    if entry[1](self) is STOP:
+                        stop = True
             if res != "paused":
                 self.status = res
                 return res

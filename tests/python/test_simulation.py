@@ -258,3 +258,15 @@ def test_other_thread_waits_for_steps(tmp_path):
         t.join()
     assert sim.step_count == 3000
     assert all("another thread" in e for e in errors)
+
+
+def test_on_time(tmp_path, cli_run):
+    sim = granum.Simulation(granum.Case.load(POUR), out=tmp_path, threads=1, progress=False)
+    times = []
+    sim.on_time(lambda s: times.append(s.time), every=0.01)
+    assert sim.run() == "completed"
+    dt = sim.dt
+    expect = [0.01 * k for k in range(1, int((sim.time + 0.5 * dt) / 0.01) + 1)]
+    assert len(times) == len(expect)
+    assert all(abs(t - e) <= 0.5 * dt + 1e-12 for t, e in zip(times, expect))
+    same_files(cli_run, tmp_path)  # the calls cut the run into stretches and change nothing
