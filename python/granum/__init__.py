@@ -366,6 +366,12 @@ class Simulation:
             return self._loop(steps, until_stage)
         except Interrupted:
             raise
+        except BlowUpError:
+            self.status = "blow_up"
+            raise
+        except InputError:
+            self.status = "input_error"
+            raise
         except KeyboardInterrupt as e:
             # Ctrl-C while Python ran (a callback, between two stretches of steps): the same stop
             if not self._core.interrupt():

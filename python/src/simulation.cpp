@@ -211,8 +211,10 @@ class Runner {
     try {
       py::gil_scoped_release nogil;
       res = r_->run(pause);
-    } catch (...) {
+    } catch (...) {  // a blow-up or an error at run time: run.json says so, the run is over
       running_.reset();
+      done_ = true;
+      done_name_ = "failed";
       throw;
     }
     running_.reset();

@@ -122,7 +122,9 @@ def test_blow_up_raises(tmp_path):
     with pytest.raises(granum.BlowUpError) as e:
         sim.run()
     assert json.loads((tmp_path / "run.json").read_text())["status"] == "blow_up"
-    assert e.value.message
+    assert e.value.message and sim.status == "blow_up"
+    with pytest.raises(RuntimeError, match="has ended"):
+        sim.step()
 
 
 def test_contacts_against_brute_force(tmp_path):
