@@ -137,8 +137,8 @@ double calibration_cost(const CaseConfig& c, const BuiltCase& b, bool bonded) {
 
 }  // namespace
 
-std::string check_report(const CaseConfig& c, BuiltCase& b) {
-  std::string o;
+// Appends the report to `o` as it goes: a blow-up in the trial steps leaves the lines before it.
+static void check_report_into(const CaseConfig& c, BuiltCase& b, std::string& o) {
   sim::Simulation& sim = *b.sim;
   real_t mass = 0;
   for (std::size_t k = 0; k < sim.particles().n_owned(); ++k) mass += sim.particles().mass[k];
@@ -232,11 +232,23 @@ std::string check_report(const CaseConfig& c, BuiltCase& b) {
         format_duration(std::min<double>(37000, static_cast<double>(s.granule.max_steps)) * n * build_cost).c_str());
   }
   o += fmt::sprintf("ok\n");
+}
+
+std::string check_report(const CaseConfig& c, BuiltCase& b) {
+  std::string o;
+  check_report_into(c, b, o);
   return o;
 }
 
 int check_case(const CaseConfig& c, BuiltCase& b) {
-  const std::string o = check_report(c, b);
+  std::string o;
+  try {
+    check_report_into(c, b, o);
+  } catch (...) {  // the report up to a blow-up of the trial steps, before the error
+    std::fputs(o.c_str(), stdout);
+    std::fflush(stdout);
+    throw;
+  }
   std::fputs(o.c_str(), stdout);
   return exit_ok;
 }
