@@ -31,6 +31,8 @@ from ._errors import BlowUpError, FileFormatError, InputError
 from ._read import Run, read, read_table
 from ._sweep import grid_points, sweep
 
+dict_to_toml = _core.dict_to_toml
+
 __all__ = [
     "Case",
     "Simulation",
@@ -45,6 +47,7 @@ __all__ = [
     "Run",
     "sweep",
     "keys",
+    "dict_to_toml",
     "grid_points",
     "__version__",
 ]

@@ -140,3 +140,15 @@ def test_keys_are_the_programs_tables():
     assert set(d["material"][0]) <= set(granum.keys("material")["key"])
     with pytest.raises(ValueError, match="no key table"):
         granum.keys("nonsense")
+
+
+def test_dict_error_line_points_into_its_toml_text():
+    d = granum.Case.load(TINY).to_dict()
+    d["material"][1]["restitution"] = 7
+    e = error_of(lambda: granum.Case.from_dict(d, path="mine.toml"))
+    assert (e.file, e.key, e.value) == ("mine.toml", "material[2].restitution", "7")
+    lines = granum.dict_to_toml(d).splitlines()
+    assert lines[e.line - 1].strip() == "restitution = 7"
+    # the second [[material]] block: the line lies after the second header
+    headers = [k for k, s in enumerate(lines, 1) if s.strip() == "[[material]]"]
+    assert headers[1] < e.line
