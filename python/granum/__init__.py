@@ -46,6 +46,7 @@ __all__ = [
     "read_table",
     "Run",
     "sweep",
+    "calibrate",
     "keys",
     "dict_to_toml",
     "grid_points",
@@ -509,6 +510,26 @@ class Simulation:
         walls()), overlap [m], force [N] on the grain, point [m] of contact; copies, read-only."""
         return _read_only(self._core.wall_contacts())
 
+    def set_positions(self, ids: Sequence[int], x: Any) -> None:
+        """Moves the grains ``ids`` to ``x`` [m] (one row [x, y, z] per id), between steps. The
+        neighbour list is marked stale and rebuilt at the next step; that step's first half kick
+        still uses the forces of the old positions. Every id and value is checked first."""
+        self._core.set_vectors("positions", np.asarray(ids, dtype=np.int64), np.asarray(x, dtype=float))
+
+    def set_velocities(self, ids: Sequence[int], v: Any) -> None:
+        """Sets the velocities [m/s] of the grains ``ids`` (one row per id), between steps."""
+        self._core.set_vectors("velocities", np.asarray(ids, dtype=np.int64), np.asarray(v, dtype=float))
+
+    def set_angular_velocities(self, ids: Sequence[int], omega: Any) -> None:
+        """Sets the angular velocities [rad/s] (global frame) of the grains ``ids``, between steps."""
+        self._core.set_vectors("angular_velocities", np.asarray(ids, dtype=np.int64), np.asarray(omega, dtype=float))
+
+    def checkpoint(self) -> str:
+        """Writes a checkpoint now (checkpoints/step_N.ckpt in the run folder, kept like the
+        periodic ones) and returns its path; ``granum restart`` or Simulation.restart of it
+        continues the run as from a periodic one."""
+        return str(self._core.checkpoint())
+
     def read(self) -> Run:
         """The run folder as tables (granum.read)."""
         return read(self.out)
@@ -556,3 +577,61 @@ def _read_only(d: Dict[str, Any]) -> Dict[str, Any]:
         if isinstance(v, np.ndarray):
             v.flags.writeable = False
     return d
+
+
+def _program() -> str:
+    """The granum program: GRANUM_PROGRAM, else the one built beside this package
+    (build/release/apps/granum/granum for build/release/python/granum), else granum on PATH."""
+    env = os.environ.get("GRANUM_PROGRAM")
+    if env:
+        return env
+    here = os.path.dirname(os.path.abspath(__file__))
+    built = os.path.join(here, "..", "..", "apps", "granum", "granum")
+    if os.path.isfile(built) and os.access(built, os.X_OK):
+        return os.path.normpath(built)
+    import shutil
+
+    found = shutil.which("granum")
+    if not found:
+        raise FileNotFoundError("the granum program was not found: set GRANUM_PROGRAM to its path")
+    return found
+
+
+def calibrate(
+    calibration: Union[str, os.PathLike[str]],
+    out: Union[str, os.PathLike[str]],
+    workers: int = 1,
+    resume: bool = False,
+    quiet: bool = True,
+) -> Dict[str, Any]:
+    """Runs ``granum calibrate CALIBRATION --out OUT`` (docs/calibration.md): the evaluations are
+    runs of the program, ``workers`` at once, resumable with ``resume=True``. Returns
+    calibration.json as a dict (``best["parameters"]`` the fitted values), with ``table``: every
+    evaluation (evaluations.csv) as a pandas DataFrame, and ``exit_code`` (0, or 5 when no
+    evaluation succeeded).
+    A calibration file or case that does not check raises InputError with the program's message;
+    an interrupted calibration raises Interrupted (continue with resume=True)."""
+    import json
+    import subprocess
+
+    import pandas as pd
+
+    cmd = [_program(), "calibrate", os.fspath(calibration), "--out", os.fspath(out), "--workers", str(int(workers))]
+    if resume:
+        cmd.append("--resume")
+    if quiet:
+        cmd.append("-q")
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    if p.returncode == 2:
+        err = p.stderr.strip()
+        at = err.find("granum: error: ")
+        raise InputError(err[at + len("granum: error: "):] if at >= 0 else err)
+    if p.returncode == 4:
+        raise Interrupted(p.stderr.strip(), "")
+    if p.returncode not in (0, 5):
+        raise RuntimeError(f"granum calibrate exited {p.returncode}: {p.stderr.strip()}")
+    with open(os.path.join(os.fspath(out), "calibration.json")) as f:
+        result: Dict[str, Any] = json.load(f)
+    result["table"] = pd.read_csv(os.path.join(os.fspath(out), "evaluations.csv"))
+    result["exit_code"] = p.returncode
+    return result

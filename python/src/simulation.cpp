@@ -5,6 +5,7 @@
 // Python callable. Arrays are copies in id order, in SI units.
 #include <omp.h>
 #include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <limits>
 #include <memory>
@@ -242,6 +243,58 @@ class Runner {
     return true;
   }
 
+  // Setters between steps (granum.Simulation.set_positions, ...): `what` is x [m], v [m/s] or
+  // omega [rad/s] of the grains `ids`, one row [x, y, z] per id. Every id and value is checked
+  // before anything changes. New positions mark the neighbour list stale, so the next step
+  // rebuilds it; the forces of the old positions still act in the next step's first half kick.
+  void set_vectors(const std::string& what, const py::array_t<std::int64_t, py::array::forcecast>& ids,
+                   const py::array_t<double, py::array::forcecast>& values) {
+    if (done_) throw std::runtime_error(fmt::format("the run has ended ({}); start a new Simulation", done_name_));
+    if (running_)
+      throw std::runtime_error("set_* is refused while the run steps (in a callback): change grains between steps");
+    if (ids.ndim() != 1 || values.ndim() != 2 || values.shape(1) != 3 || values.shape(0) != ids.shape(0))
+      throw std::invalid_argument(
+          fmt::format("set_{}: expected ids of shape (n,) and values of shape (n, 3); got {} "
+                      "ids and values of {} dimension(s)",
+                      what, ids.size(), values.ndim()));
+    sim::Simulation& s = ready().sim_for_update();
+    auto& p = s.particles();
+    const auto id = ids.unchecked<1>();
+    const auto v = values.unchecked<2>();
+    std::vector<index_t> slots;
+    for (py::ssize_t k = 0; k < id.shape(0); ++k) {
+      const index_t slot = p.slot_of(id(k));
+      if (slot < 0) throw std::invalid_argument(fmt::format("set_{}: no grain has id {}", what, id(k)));
+      for (py::ssize_t c = 0; c < 3; ++c)
+        if (!std::isfinite(v(k, c)))
+          throw std::invalid_argument(fmt::format("set_{}: value {} of grain {} is not finite", what, v(k, c), id(k)));
+      slots.push_back(slot);
+    }
+    for (std::size_t k = 0; k < slots.size(); ++k) {
+      const auto r = static_cast<py::ssize_t>(k);
+      const Vec3 x{v(r, 0), v(r, 1), v(r, 2)};
+      const auto slot = static_cast<std::size_t>(slots[k]);
+      if (what == "positions")
+        p.x[slot] = x;
+      else if (what == "velocities")
+        p.v[slot] = x;
+      else
+        p.omega[slot] = x;
+    }
+    if (what == "positions") s.invalidate_neighbors();
+  }
+
+  // A checkpoint now, between steps (granum.Simulation.checkpoint): its path.
+  std::string checkpoint_now() {
+    if (done_)
+      throw std::runtime_error(fmt::format("the run has ended ({}); its last checkpoint is final.ckpt", done_name_));
+    if (running_) throw std::runtime_error("checkpoint() is refused while the run steps (in a callback)");
+    if (!ready().under_way())
+      throw std::runtime_error("checkpoint(): the run has not started yet; step() or run() first");
+    py::gil_scoped_release nogil;
+    return ready().checkpoint_now().string();
+  }
+
   py::dict particles() const {
     const auto& p = ready().sim().particles();
     const auto& order = p.by_id();
@@ -450,6 +503,8 @@ void bind_simulation(py::module_& m) {
       .def("advance", &Runner::advance, py::arg("steps"), py::arg("until_stage"), py::arg("stage_change"),
            py::arg("progress"), py::arg("message"))
       .def("interrupt", &Runner::interrupt)
+      .def("set_vectors", &Runner::set_vectors, py::arg("what"), py::arg("ids"), py::arg("values"))
+      .def("checkpoint", &Runner::checkpoint_now)
       .def("view", &Runner::view)
       .def_property_readonly("views_alive", &Runner::views_alive)
       .def("particles", &Runner::particles)

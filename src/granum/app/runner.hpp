@@ -84,6 +84,15 @@ class Runner {
   bool under_way() const { return started_ && st_.stage < c_.stages.size(); }
 
   const sim::Simulation& sim() const { return *b_.sim; }
+  // The engine, for changes between two steps of a paused run (the Python API's setters); the
+  // caller invalidates the neighbour list when it moves grains.
+  sim::Simulation& sim_for_update() { return *b_.sim; }
+  // A checkpoint now, between two steps of a paused run: checkpoints/step_N.ckpt, kept and
+  // pruned like the periodic ones; `granum restart` of it continues as from a periodic one.
+  std::filesystem::path checkpoint_now() {
+    periodic_checkpoint();
+    return last_checkpoint_;
+  }
   const RunnerState& state() const { return st_; }
   // The lab tests' summaries (the lines `granum run` ends with) and what they missed.
   std::string summary();
