@@ -78,6 +78,13 @@ while IFS= read -r f; do
   # a calibration file (docs/calibration.md) is validated by `granum calibrate --check`
   verb=(check)
   [[ $f == *.calibration.toml ]] && verb=(calibrate --check)
+  # the case of a calibration with `prepare` loads what the prepare run writes: its calibration
+  # file's `calibrate --check` validates it as far as it can without that run
+  if [[ $f != *.calibration.toml ]] &&
+    grep -lq "^case = \"$(basename "$f")\"" "$(dirname "$f")"/*.calibration.toml 2>/dev/null &&
+    grep -q '^prepare = ' $(grep -l "^case = \"$(basename "$f")\"" "$(dirname "$f")"/*.calibration.toml); then
+    continue
+  fi
   out=$(timeout 120 "$granum" "${verb[@]}" "$f" 2>&1) || { echo "FAIL $f:"; echo "$out" | tail -n 5; fail=1; }
 done < <(find "$src/examples" -name '*.toml' | sort)
 echo "$n snippets and examples checked"
