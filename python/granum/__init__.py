@@ -224,6 +224,7 @@ def _progress_line(p: Dict[str, Any]) -> str:
 StepCallback = Callable[["Simulation"], Any]
 SeriesColumn = Callable[["Simulation"], float]
 StageCallback = Callable[["Simulation", str], Any]
+OutputCallback = Callable[["Simulation", str, str], Any]
 
 
 class Simulation:
@@ -308,6 +309,8 @@ class Simulation:
         self._on_time: List[List[Any]] = []  # [every, fn, next time]
         self._on_stage_start: List[StageCallback] = []
         self._on_stage_end: List[StageCallback] = []
+        self._on_output: List[OutputCallback] = []
+        self._on_checkpoint: List[OutputCallback] = []
         self._started = False
         self._advancing = False
         self.status = "ready"
@@ -339,6 +342,25 @@ class Simulation:
         """Calls fn(sim, stage_name) when a stage has ended."""
         self._on_stage_end.append(fn)
         return fn
+
+    def on_output(self, fn: OutputCallback) -> OutputCallback:
+        """Calls fn(sim, kind, path) after each output the run writes: a series.csv row (kind
+        "series", path the file) or a ParaView frame ("vtk", the folder). It runs inside the
+        engine's stepping, between two steps: it may read the simulation (particles(), time, ...)
+        but not step it; its return value is ignored, and an exception it raises pauses the run
+        and is raised by run() or step()."""
+        self._on_output.append(fn)
+        return fn
+
+    def on_checkpoint(self, fn: OutputCallback) -> OutputCallback:
+        """Calls fn(sim, "checkpoint", path) after each checkpoint the run writes (periodic ones,
+        checkpoint(), the one of a stop, final.ckpt), as on_output does."""
+        self._on_checkpoint.append(fn)
+        return fn
+
+    def _output(self, kind: str, path: str) -> None:
+        for fn in self._on_checkpoint if kind == "checkpoint" else self._on_output:
+            fn(self, kind, path)
 
     # ---- running --------------------------------------------------------------------------
 
@@ -406,7 +428,8 @@ class Simulation:
                 due = max(1, math.ceil((t_next - self.time) / self.dt - 0.5))
                 chunk = due if chunk is None else min(chunk, due)
             stage0 = self.stage
-            res = self._core.advance(chunk, until_stage, stage_change, self._progress, message)
+            output = self._output if (self._on_output or self._on_checkpoint) else None
+            res = self._core.advance(chunk, until_stage, stage_change, self._progress, message, output)
             if res == "interrupted":
                 raise self._interrupted()
             stop = False
@@ -528,7 +551,9 @@ class Simulation:
         """Writes a checkpoint now (checkpoints/step_N.ckpt in the run folder, kept like the
         periodic ones) and returns its path; ``granum restart`` or Simulation.restart of it
         continues the run as from a periodic one."""
-        return str(self._core.checkpoint())
+        path = str(self._core.checkpoint())
+        self._output("checkpoint", path)  # outside the stepping: the engine's hook is not set
+        return path
 
     def read(self) -> Run:
         """The run folder as tables (granum.read)."""

@@ -184,7 +184,7 @@ class Runner {
   // Runs until the end, or until `steps` more steps, or until stage index `until_stage` has ended,
   // or (stage_change) until the stage changes; returns the outcome's name.
   std::string advance(std::optional<std::int64_t> steps, std::optional<std::size_t> until_stage, bool stage_change,
-                      py::object progress, py::object message) {
+                      py::object progress, py::object message, py::object output) {
     if (done_) throw std::runtime_error(fmt::format("the run has ended ({}); start a new Simulation", done_name_));
     if (running_)
       throw std::runtime_error(
@@ -196,6 +196,7 @@ class Runner {
           *views_));
     progress_cb_ = std::move(progress);
     message_cb_ = std::move(message);
+    output_cb_ = std::move(output);
     error_.reset();
     const sim::Simulation& sim = r_->sim();
     const std::optional<std::int64_t> target =
@@ -221,6 +222,7 @@ class Runner {
     running_.reset();
     progress_cb_ = py::none();
     message_cb_ = py::none();
+    output_cb_ = py::none();
     if (error_) {  // a callback raised
       auto e = std::move(*error_);
       error_.reset();
@@ -420,6 +422,7 @@ class Runner {
     o.stop = [this] { return stop_test(); };
     o.progress = [this](const app::ProgressInfo& p) { progress(p); };
     o.message = [this](const std::string& m) { message(m); };
+    o.on_output = [this](const std::string& kind, const std::string& path) { output(kind, path); };
     return o;
   }
 
@@ -472,6 +475,18 @@ class Runner {
     return row;
   }
 
+  // An output was written (app::RunOptions::on_output): Python's on_output / on_checkpoint, with
+  // the GIL; a callable that raises ends the stretch of steps and advance() raises its error.
+  void output(const std::string& kind, const std::string& path) {
+    py::gil_scoped_acquire gil;
+    if (output_cb_.is_none() || error_) return;
+    try {
+      output_cb_(kind, path);
+    } catch (py::error_already_set& e) {
+      error_ = std::move(e);
+    }
+  }
+
   void message(const std::string& m) {
     py::gil_scoped_acquire gil;
     if (message_cb_.is_none() || error_) return;
@@ -484,7 +499,7 @@ class Runner {
 
   std::unique_ptr<app::CaseConfig> c_;  // the Runner refers to it
   std::unique_ptr<app::Runner> r_;
-  py::object progress_cb_ = py::none(), message_cb_ = py::none(), series_row_ = py::none();
+  py::object progress_cb_ = py::none(), message_cb_ = py::none(), output_cb_ = py::none(), series_row_ = py::none();
   std::optional<py::error_already_set> error_;
   bool done_ = false;
   std::string done_name_;
@@ -501,7 +516,7 @@ void bind_simulation(py::module_& m) {
                   py::arg("poll_every"), py::arg("accept_changed"), py::arg("series"), py::arg("series_row"))
       .def("case", &Runner::case_config)
       .def("advance", &Runner::advance, py::arg("steps"), py::arg("until_stage"), py::arg("stage_change"),
-           py::arg("progress"), py::arg("message"))
+           py::arg("progress"), py::arg("message"), py::arg("output") = py::none())
       .def("interrupt", &Runner::interrupt)
       .def("set_vectors", &Runner::set_vectors, py::arg("what"), py::arg("ids"), py::arg("values"))
       .def("checkpoint", &Runner::checkpoint_now)

@@ -111,3 +111,37 @@ def test_calibrate_bad_file_is_an_input_error(tmp_path, monkeypatch):
     with pytest.raises(granum.InputError) as e:
         granum.calibrate(bad, tmp_path / "out")
     assert e.value.line == 1 and e.value.file == str(bad)
+
+
+def test_output_and_checkpoint_callbacks(tmp_path):
+    """on_output sees every series.csv row as it is written (the rows in the file are the calls),
+    and on_checkpoint every checkpoint file, with the simulation readable at that moment."""
+    sim = granum.Simulation(granum.Case.load(POUR), out=tmp_path / "run", threads=1)
+    rows, frames, ckpts, steps = [], [], [], []
+
+    def out(s, kind, path):
+        (rows if kind == "series" else frames).append(path)
+        steps.append(s.step_count)
+
+    sim.on_output(out)
+    sim.on_checkpoint(lambda s, kind, path: ckpts.append((kind, path, Path(path).is_file())))
+    sim.step(2500)
+    ck = sim.checkpoint()
+    sim.run()
+    n_rows = len((tmp_path / "run" / "series.csv").read_text().splitlines()) - 1
+    assert len(rows) == n_rows and set(rows) == {str(tmp_path / "run" / "series.csv")}
+    assert steps == sorted(steps)
+    assert (("checkpoint", ck, True) in ckpts) and ckpts[-1][1].endswith("final.ckpt") and all(c[2] for c in ckpts)
+
+
+def test_a_raising_output_callback_pauses_and_raises(tmp_path):
+    sim = granum.Simulation(granum.Case.load(POUR), out=tmp_path / "run", threads=1)
+
+    def bad(s, kind, path):
+        if s.step_count >= 1000:
+            raise RuntimeError("stop here")
+
+    sim.on_output(bad)
+    with pytest.raises(RuntimeError, match="stop here"):
+        sim.run()
+    assert 1000 <= sim.step_count < 1300

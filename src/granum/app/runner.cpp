@@ -451,6 +451,7 @@ void Runner::series_row() {
   if (o_.extra_series_row) row += o_.extra_series_row();
   series_.add_row(row);
   track_rows();
+  if (o_.on_output) o_.on_output("series", (o_.out / "series.csv").string());
 }
 
 void Runner::vtk_frame() {
@@ -458,6 +459,7 @@ void Runner::vtk_frame() {
   st_.last_vtk_step = b_.sim->step_count();
   vtk_->write_frame(*b_.sim);
   st_.vtk_times = vtk_->times();
+  if (o_.on_output) o_.on_output("vtk", (o_.out / "vtk").string());
 }
 
 void Runner::write_outputs(bool force) {
@@ -507,6 +509,7 @@ void Runner::checkpoint(const std::filesystem::path& path) {
   io::write_checkpoint(path, *b_.sim, meta);
   last_checkpoint_ = path;
   last_ckpt_wall_ = wall_now();
+  if (o_.on_output) o_.on_output("checkpoint", path.string());
 }
 
 void Runner::periodic_checkpoint() {

@@ -51,6 +51,10 @@ struct RunOptions {
   // give the same columns: resume() refuses one that would drop them.
   std::vector<std::string> extra_series;
   std::function<std::string()> extra_series_row;
+  // Told of each output as it is written: a series.csv row ("series", the file), a ParaView frame
+  // ("vtk", the folder) and a checkpoint ("checkpoint", its path), between two steps (Python:
+  // Simulation.on_output, on_checkpoint).
+  std::function<void(const std::string& kind, const std::string& path)> on_output;
 };
 
 // incomplete: every stage ran, but a lab test did not achieve what it was asked (LabTest::missed);
