@@ -254,6 +254,9 @@ class Runner {
     if (done_) throw std::runtime_error(fmt::format("the run has ended ({}); start a new Simulation", done_name_));
     if (running_)
       throw std::runtime_error("set_* is refused while the run steps (in a callback): change grains between steps");
+    if (what != "positions" && what != "velocities" && what != "angular_velocities")
+      throw std::invalid_argument(
+          fmt::format("set_vectors: '{}': expected positions, velocities or angular_velocities", what));
     if (ids.ndim() != 1 || values.ndim() != 2 || values.shape(1) != 3 || values.shape(0) != ids.shape(0))
       throw std::invalid_argument(
           fmt::format("set_{}: expected ids of shape (n,) and values of shape (n, 3); got {} "
@@ -280,7 +283,7 @@ class Runner {
         p.x[slot] = x;
       else if (what == "velocities")
         p.v[slot] = x;
-      else
+      else  // angular_velocities
         p.omega[slot] = x;
     }
     if (what == "positions") s.invalidate_neighbors();
