@@ -19,7 +19,7 @@ import math
 import os
 import sys
 import tomllib
-from typing import TYPE_CHECKING, Any, Callable, Dict, List, Mapping, Optional, Sequence, Union
+from typing import TYPE_CHECKING, Any, cast, Callable, Dict, List, Mapping, Optional, Sequence, Union
 
 import numpy as np
 
@@ -30,11 +30,13 @@ from . import _core
 from ._errors import BlowUpError, FileFormatError, InputError
 from ._read import Run, read, read_table
 from ._sweep import grid_points, sweep
+from .case_types import CaseDict
 
 dict_to_toml = _core.dict_to_toml
 
 __all__ = [
     "Case",
+    "CaseDict",
     "Simulation",
     "Interrupted",
     "ParticleView",
@@ -136,9 +138,10 @@ class Case:
         """The case as TOML with its overrides applied."""
         return self._core.to_toml()
 
-    def to_dict(self) -> Dict[str, Any]:
-        """The case as a dict (from to_toml): ``Case.from_dict(case.to_dict())`` is the same case."""
-        return tomllib.loads(self.to_toml())
+    def to_dict(self) -> CaseDict:
+        """The case as a dict (from to_toml): ``Case.from_dict(case.to_dict())`` is the same case.
+        Its type, CaseDict (granum.case_types), is generated from the key tables."""
+        return cast(CaseDict, tomllib.loads(self.to_toml()))
 
     def __repr__(self) -> str:
         return f"granum.Case({self.path!r}, stages={self.stages!r}, overrides={self.overrides!r})"
@@ -278,16 +281,19 @@ class Simulation:
         poll_every: int = 100,
         accept_changed: bool = False,
         series: Optional[Mapping[str, SeriesColumn]] = None,
+        overrides: Overrides = None,
     ) -> "Simulation":
         """Continues a run from a checkpoint (or the newest in a run folder), as ``granum restart``
         does: the case text and overrides stored in it, the folder's outputs up to its step, bitwise
         the run it continues. ``out``: another folder (default: the checkpoint's run folder);
-        ``series``: the Python series columns of the run, the same as it began with."""
+        ``series``: the Python series columns of the run, the same as it began with;
+        ``overrides``: ``granum restart --set``, the case changed from here on (a raised target,
+        more load steps): the run goes on from the first stage the change touches."""
         self = cls.__new__(cls)
         names, row = self._series(series)
         core = _core.Runner.restart(
             os.fspath(checkpoint), "" if out is None else os.fspath(out), int(threads), int(poll_every),
-            bool(accept_changed), names, row,
+            bool(accept_changed), _set_strings(overrides), names, row,
         )
         self._setup(Case(core.case()), core, progress)
         self._started = True  # its stage began before the checkpoint

@@ -45,6 +45,7 @@ class Runner:
         threads: int,
         poll_every: int,
         accept_changed: bool,
+        sets: List[str],
         series: List[str],
         series_row: Optional[Callable[[], List[float]]],
     ) -> Runner: ...

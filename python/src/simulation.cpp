@@ -19,12 +19,15 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "granum/app/blowup_report.hpp"
 #include "granum/app/case_builder.hpp"
 #include "granum/app/case_parser.hpp"
 #include "granum/app/commands.hpp"
+#include "granum/app/restart.hpp"
 #include "granum/app/restart_guard.hpp"
 #include "granum/app/runner.hpp"
 #include "granum/app/runner_state.hpp"
+#include "granum/app/unit_sanity.hpp"
 #include "granum/core/error.hpp"
 #include "granum/io/checkpoint.hpp"
 
@@ -87,52 +90,34 @@ class Runner {
     app::remove_stale_temporaries(dir);  // a killed run's NAME.tmpPID files
     app::RunOptions o = options(dir, poll_every, std::move(series));
     o.inputs = app::case_inputs(*c_);
+    warnings_ = b.warnings;
     r_ = std::make_unique<app::Runner>(*c_, std::move(b), o);
   }
 
-  // `granum restart CHECKPOINT [--out DIR] [--accept-changed]` (commands.cpp, cmd_restart) without
-  // --set: the case text and overrides stored in the checkpoint, its folder's outputs taken up to
-  // its step, the run continued bitwise.
+  // `granum restart CHECKPOINT [--out DIR] [--accept-changed] [--set ...]` (app/restart.hpp): the
+  // case text and overrides stored in the checkpoint plus `sets`, its folder's outputs taken up to
+  // its step, the run continued bitwise (or from the first stage `sets` changed).
   static std::unique_ptr<Runner> restart(const std::string& checkpoint, const std::string& out, int threads,
-                                         std::int64_t poll_every, bool accept_changed, std::vector<std::string> series,
-                                         py::object series_row) {
-    const fs::path ckpt = app::find_checkpoint(checkpoint);
-    const io::CheckpointMeta meta = io::read_checkpoint_meta(ckpt);
-    std::vector<std::string> changed;
-    if (meta.has_inputs) changed = app::changed_inputs(meta.inputs);
-    if (!changed.empty() && !accept_changed) {
-      std::string all;
-      for (const auto& c : changed) all += "\n  " + c;
-      throw InputError(
-          fmt::format("{}: cannot continue this run: an input changed since it began:{}\n  restore the file, or pass "
-                      "accept_changed=True to continue with the files as they are now",
-                      ckpt.string(), all));
-    }
-    const std::string case_path = meta.has_inputs && !meta.inputs.empty() ? meta.inputs[0].path : meta.case_path;
+                                         std::int64_t poll_every, bool accept_changed, std::vector<std::string> sets,
+                                         std::vector<std::string> series, py::object series_row) {
+    app::RestartRequest q;
+    q.checkpoint = checkpoint;
+    q.out = out;
+    q.sets = std::move(sets);
+    q.threads = threads;
+    q.accept_changed = accept_changed;
+    q.accept_hint = "accept_changed=True";
+    q.out_hint = "out=NEW_DIR";
+    app::PreparedRestart p = app::prepare_restart(q);
     auto self = std::unique_ptr<Runner>(new Runner());
     self->series_row_ = std::move(series_row);
-    self->c_ = std::make_unique<app::CaseConfig>(app::parse_case(meta.case_text, case_path, meta.overrides));
-    app::CaseConfig& c = *self->c_;
-    c.simulation.seed = meta.seed;
-    if (threads > 0) c.simulation.threads = threads;
-    if (c.simulation.threads > 0) omp_set_num_threads(c.simulation.threads);
-    app::BuiltCase b = app::build_case(c, app::BuildOptions{false});
-    io::restore_checkpoint(ckpt, *b.sim);
-    const fs::path from = app::run_folder_of(ckpt);
-    const fs::path dir = out.empty() ? from : fs::path(out);
-    const auto later = app::later_checkpoints(dir, b.sim->step_count());
-    if (!later.empty())
-      throw InputError(fmt::format(
-          "{}: {} holds a later checkpoint ({}) of this run; continuing from step {} there would overwrite the later "
-          "part of the run. Restart from the newest checkpoint, or give out=NEW_DIR",
-          ckpt.string(), dir.string(), later.back().filename().string(), b.sim->step_count()));
-    app::remove_stale_temporaries(dir);
-    app::RunOptions o = self->options(dir, poll_every, std::move(series));
-    o.inputs = app::case_inputs(c);
-    if (meta.has_inputs && !meta.inputs.empty()) o.inputs[0].path = meta.inputs[0].path;
-    self->r_ = std::make_unique<app::Runner>(c, std::move(b), o);
-    self->r_->resume(app::decode_runner_state(meta.runner_state), from, ckpt);
-    for (const auto& m : changed) self->message("warning: accept_changed: " + m);
+    self->c_ = std::make_unique<app::CaseConfig>(p.config);  // p.config stays for resume_restart
+    app::RunOptions o = self->options(p.out, poll_every, std::move(series));
+    o.inputs = p.inputs;
+    self->resumed_from_ = p.checkpoint;
+    self->r_ = std::make_unique<app::Runner>(*self->c_, std::move(p.built), o);
+    for (const auto& m : p.changed) self->message("warning: accept_changed: " + m);
+    app::resume_restart(*self->r_, p, q);
     return self;
   }
 
@@ -213,7 +198,21 @@ class Runner {
     try {
       py::gil_scoped_release nogil;
       res = r_->run(pause);
-    } catch (...) {  // a blow-up or an error at run time: run.json says so, the run is over
+    } catch (const BlowUpError& e) {  // run.json says so; blowup/ keeps it, as `granum run` does
+      running_.reset();
+      done_ = true;
+      done_name_ = "failed";
+      std::string kept;
+      {
+        py::gil_scoped_release nogil;  // the replay of the last good step takes a while
+        try {
+          kept = app::keep_blow_up(*r_, r_->options().out, *c_, r_->options().inputs, resumed_from_);
+        } catch (const std::exception& k) {
+          kept = fmt::format("the blown-up state could not be kept: {}", k.what());
+        }
+      }
+      throw BlowUpError(app::with_unit_note(e.what(), warnings_) + "\n  " + kept);
+    } catch (...) {  // an error at run time: run.json says so, the run is over
       running_.reset();
       done_ = true;
       done_name_ = "failed";
@@ -501,6 +500,8 @@ class Runner {
   }
 
   std::unique_ptr<app::CaseConfig> c_;  // the Runner refers to it
+  std::vector<std::string> warnings_;   // the build's, repeated by a blow-up they may explain (unit_sanity.hpp)
+  fs::path resumed_from_;               // the checkpoint a restart continued from (a blow-up replay starts there)
   std::unique_ptr<app::Runner> r_;
   py::object progress_cb_ = py::none(), message_cb_ = py::none(), output_cb_ = py::none(), series_row_ = py::none();
   std::optional<py::error_already_set> error_;
@@ -516,7 +517,8 @@ void bind_simulation(py::module_& m) {
            py::arg("case"), py::arg("out"), py::arg("threads"), py::arg("poll_every"), py::arg("series"),
            py::arg("series_row"))
       .def_static("restart", &Runner::restart, py::arg("checkpoint"), py::arg("out"), py::arg("threads"),
-                  py::arg("poll_every"), py::arg("accept_changed"), py::arg("series"), py::arg("series_row"))
+                  py::arg("poll_every"), py::arg("accept_changed"), py::arg("sets"), py::arg("series"),
+                  py::arg("series_row"))
       .def("case", &Runner::case_config)
       .def("advance", &Runner::advance, py::arg("steps"), py::arg("until_stage"), py::arg("stage_change"),
            py::arg("progress"), py::arg("message"), py::arg("output") = py::none())

@@ -8,7 +8,9 @@ read-only copies in id order.
 import filecmp
 import json
 import os
+import re
 import subprocess
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -125,6 +127,21 @@ def test_blow_up_raises(tmp_path):
     assert e.value.message and sim.status == "blow_up"
     with pytest.raises(RuntimeError, match="has ended"):
         sim.step()
+    # blowup/ as `granum run` keeps it: the last good step, restartable, at the program's step
+    kept = tmp_path / "blowup"
+    assert (kept / "last_good.ckpt").exists() and (kept / "blown_up.ckpt").exists()
+    assert (kept / "last_good" / "particles.pvd").exists() and (kept / "blown_up" / "particles.pvd").exists()
+    assert f"kept in {kept}" in e.value.message, e.value.message
+    r = subprocess.run(
+        [GRANUM, "run", str(CASES / "blowup_dt.toml"), "--out", str(tmp_path / "cli"), "-q", "--threads", "1"],
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode != 0 and "kept in" in r.stderr
+    step = lambda text: re.search(r"last_good/particles.pvd \(step (\d+);", text).group(1)
+    assert step(e.value.message) == step(r.stderr)
+    again = granum.Simulation.restart(kept / "last_good.ckpt", out=tmp_path / "again", threads=1, progress=False)
+    assert again.step_count == int(step(r.stderr))
 
 
 def test_contacts_against_brute_force(tmp_path):
@@ -272,3 +289,32 @@ def test_on_time(tmp_path, cli_run):
     assert len(times) == len(expect)
     assert all(abs(t - e) <= 0.5 * dt + 1e-12 for t, e in zip(times, expect))
     same_files(cli_run, tmp_path)  # the calls cut the run into stretches and change nothing
+
+
+def test_restart_with_overrides_equals_the_program(tmp_path):
+    """Simulation.restart(overrides=...) is `granum restart --set`: a finished run whose stage is
+    changed runs that stage again from where the run ended (docs/cli.md, "Continuing a run"), to
+    the particles of a straight run with the changed stage appended, and writes what the program's
+    continuation writes, byte for byte."""
+    tiny = CASES / "tiny.toml"
+    longer = {"stage[1].time": 0.004}
+    d = tomllib.loads(tiny.read_text())
+    d["stage"].append(dict(d["stage"][0], name="settle_again", time=0.004))
+    straight = tmp_path / "straight"
+    granum.Simulation(granum.Case.from_dict(d, path=str(tiny)), out=straight, threads=1, progress=False).run()
+    first = tmp_path / "first"
+    assert granum.Simulation(granum.Case.load(tiny), out=first, threads=1, progress=False).run() == "completed"
+    cli = tmp_path / "cli"
+    subprocess.run(
+        [GRANUM, "restart", str(first), "--out", str(cli), "-q", "--threads", "1", "--set", "stage[1].time=0.004"],
+        check=True,
+    )
+    sim = granum.Simulation.restart(first, out=tmp_path / "py", threads=1, progress=False, overrides=longer)
+    (ov,) = sim.case.overrides
+    assert ov.startswith("stage[1].time=") and float(ov.split("=")[1]) == 0.004
+    assert sim.run() == "completed"
+    assert sim.time == pytest.approx(0.006, abs=sim.dt)
+    same_files(cli, tmp_path / "py")
+    assert filecmp.cmp(straight / "particles_final.csv", tmp_path / "py" / "particles_final.csv", shallow=False)
+    with pytest.raises(granum.InputError, match="nothing to continue"):
+        granum.Simulation.restart(first, out=tmp_path / "none", progress=False, overrides={"output.vtk": False})

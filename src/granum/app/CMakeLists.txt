@@ -25,6 +25,7 @@ add_library(granum_app
   run_report.cpp
   blowup_report.cpp
   initial_overlaps.cpp
+  restart.cpp
   restart_guard.cpp
   runner.cpp
   runner_grains.cpp

@@ -2,11 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
 #include <vector>
 
 #include <fmt/format.h>
 
 #include "granum/app/case_builder.hpp"
+#include "granum/app/runner.hpp"
+#include "granum/io/checkpoint.hpp"
+#include "granum/io/vtk_writer.hpp"
 
 namespace granum::app {
 
@@ -119,6 +125,74 @@ std::string explain_blow_up(const std::string& engine_message, const CaseConfig&
   for (const auto& cs : causes)
     if (cs.score >= 0.5 || shown == 0) msg += fmt::format("\n    {}. [{:.2g}] {}", ++shown, cs.score, cs.text);
   return msg;
+}
+
+// After a blow-up, blowup/ in the run folder keeps the last good step and the blown-up one:
+// last_good.ckpt (restartable: granum restart DIR/blowup/last_good.ckpt), blown_up.ckpt (for
+// inspection; a restart refuses its non-finite values), and last_good/ and blown_up/ ParaView
+// series (particles.pvd). The last good step is replayed, bitwise, from the run's last checkpoint
+// (or from the start) to the step before the blow-up: nothing is copied per step in the run.
+std::string keep_blow_up(const Runner& r, const std::filesystem::path& out, const CaseConfig& c,
+                         const std::vector<io::InputFile>& inputs, const std::filesystem::path& resumed_from) {
+  const std::filesystem::path dir = out / "blowup";
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+  std::filesystem::create_directories(dir);
+  const std::int64_t step = r.sim().step_count();  // the engine threw before counting the bad step
+  io::VtkOptions vo;
+  vo.contacts = c.output.vtk_contacts;
+  std::string good = "not kept";
+  // only what the physics needs: no callbacks of the caller (Python's run without the GIL here)
+  RunOptions ro;
+  ro.out = dir / "replay";
+  ro.inputs = inputs;
+  ro.extra_series = r.options().extra_series;  // resume() wants the run's columns; their values are dropped
+  if (!ro.extra_series.empty()) {
+    std::string nans;
+    for (std::size_t k = 0; k < ro.extra_series.size(); ++k) nans += ",nan";
+    ro.extra_series_row = [nans] { return nans; };
+  }
+  try {
+    ro.quiet = true;
+    ro.stop_at_step = step;
+    const std::filesystem::path from = !r.last_checkpoint().empty() ? r.last_checkpoint() : resumed_from;
+    std::unique_ptr<Runner> replay;
+    CaseConfig rc = c;
+    if (from.empty()) {
+      BuiltCase b = build_case(rc);
+      b.warnings.clear();  // the run printed them
+      replay = std::make_unique<Runner>(rc, std::move(b), ro);
+    } else {
+      const io::CheckpointMeta meta = io::read_checkpoint_meta(from);
+      BuiltCase b = build_case(rc, BuildOptions{false});
+      io::restore_checkpoint(from, *b.sim);
+      replay = std::make_unique<Runner>(rc, std::move(b), ro);
+      replay->resume(decode_runner_state(meta.runner_state), out, from);
+    }
+    replay->run();
+    if (replay->sim().step_count() == step) {
+      io::VtkSeries(dir / "last_good", vo).write_frame(replay->sim());
+      std::filesystem::rename(ro.out / "checkpoints" / "stop.ckpt", dir / "last_good.ckpt");
+      good = fmt::format(
+          "last_good.ckpt and last_good/particles.pvd (step {}; continue with: granum restart {} "
+          "--out NEW_DIR)",
+          step, (dir / "last_good.ckpt").string());
+    }
+  } catch (const std::exception& e) {
+    good = fmt::format("not kept (the replay failed: {})", e.what());
+  }
+  std::filesystem::remove_all(ro.out, ec);
+  io::VtkSeries(dir / "blown_up", vo).write_frame(r.sim());
+  io::CheckpointMeta meta;
+  meta.case_path = c.path;
+  meta.case_text = c.text;
+  meta.overrides = c.overrides;
+  meta.seed = c.simulation.seed;
+  meta.runner_state = encode(r.state());
+  meta.inputs = inputs;
+  io::write_checkpoint(dir / "blown_up.ckpt", r.sim(), meta);
+  return fmt::format("kept in {}: the last good step: {}; the blown-up step: blown_up.ckpt and blown_up/particles.pvd",
+                     dir.string(), good);
 }
 
 }  // namespace granum::app

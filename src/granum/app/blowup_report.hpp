@@ -14,10 +14,13 @@
 // delta_c = max_overlap R, E* = E / (1 - nu^2). Causes with a score above 0.5 are named, highest first;
 // the time step is always listed last when no cause stands out.
 #pragma once
+#include <filesystem>
 #include <string>
+#include <vector>
 
 #include "granum/app/case_config.hpp"
 #include "granum/app/runner_state.hpp"
+#include "granum/io/checkpoint.hpp"
 #include "granum/sim/simulation.hpp"
 
 namespace granum::app {
@@ -25,5 +28,16 @@ namespace granum::app {
 // The blow-up message of the engine with its generic last sentence replaced by the ranked causes.
 std::string explain_blow_up(const std::string& engine_message, const CaseConfig& c, const sim::Simulation& sim,
                             const RunnerState& st);
+
+class Runner;
+
+// After a blow-up, blowup/ in the run folder keeps the last good step and the blown-up one:
+// last_good.ckpt (restartable: granum restart DIR/blowup/last_good.ckpt), blown_up.ckpt (for
+// inspection; a restart refuses its non-finite values), and last_good/ and blown_up/ ParaView
+// series (particles.pvd). The last good step is replayed, bitwise, from the run's last checkpoint
+// (or `resumed_from`, or the start) to the step before the blow-up: nothing is copied per step in
+// the run. Returns the line that says what was kept ("kept in DIR: ...").
+std::string keep_blow_up(const Runner& r, const std::filesystem::path& out, const CaseConfig& c,
+                         const std::vector<io::InputFile>& inputs, const std::filesystem::path& resumed_from);
 
 }  // namespace granum::app

@@ -12,12 +12,14 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include "granum/app/blowup_report.hpp"
 #include "granum/app/case_builder.hpp"
 #include "granum/app/case_keys.hpp"
 #include "granum/app/case_parser.hpp"
 #include "granum/app/check_command.hpp"
 #include "granum/app/continuation.hpp"
 #include "granum/app/progress.hpp"
+#include "granum/app/restart.hpp"
 #include "granum/app/restart_guard.hpp"
 #include "granum/app/runner.hpp"
 #include "granum/app/unit_sanity.hpp"
@@ -74,68 +76,6 @@ fs::path out_dir(const RunArgs& a, const CaseConfig& c) {
   return fs::path("runs") / c.name;
 }
 
-// After a blow-up, blowup/ in the run folder keeps the last good step and the blown-up one:
-// last_good.ckpt (restartable: granum restart DIR/blowup/last_good.ckpt), blown_up.ckpt (for
-// inspection; a restart refuses its non-finite values), and last_good/ and blown_up/ ParaView
-// series (particles.pvd). The last good step is replayed, bitwise, from the run's last checkpoint
-// (or from the start) to the step before the blow-up: nothing is copied per step in the run.
-void keep_blow_up(const Runner& r, const fs::path& out, const CaseConfig& c, const RunOptions& o,
-                  const fs::path& resumed_from) {
-  const fs::path dir = out / "blowup";
-  std::error_code ec;
-  fs::remove_all(dir, ec);
-  fs::create_directories(dir);
-  const std::int64_t step = r.sim().step_count();  // the engine threw before counting the bad step
-  io::VtkOptions vo;
-  vo.contacts = c.output.vtk_contacts;
-  std::string good = "not kept";
-  RunOptions ro = o;
-  ro.out = dir / "replay";
-  try {
-    ro.quiet = true;
-    ro.stop_at_step = step;
-    const fs::path from = !r.last_checkpoint().empty() ? r.last_checkpoint() : resumed_from;
-    std::unique_ptr<Runner> replay;
-    CaseConfig rc = c;
-    if (from.empty()) {
-      BuiltCase b = build_case(rc);
-      b.warnings.clear();  // the run printed them
-      replay = std::make_unique<Runner>(rc, std::move(b), ro);
-    } else {
-      const io::CheckpointMeta meta = io::read_checkpoint_meta(from);
-      BuiltCase b = build_case(rc, BuildOptions{false});
-      io::restore_checkpoint(from, *b.sim);
-      replay = std::make_unique<Runner>(rc, std::move(b), ro);
-      replay->resume(decode_runner_state(meta.runner_state), out, from);
-    }
-    replay->run();
-    if (replay->sim().step_count() == step) {
-      io::VtkSeries(dir / "last_good", vo).write_frame(replay->sim());
-      fs::rename(ro.out / "checkpoints" / "stop.ckpt", dir / "last_good.ckpt");
-      good = fmt::format(
-          "last_good.ckpt and last_good/particles.pvd (step {}; continue with: granum restart {} "
-          "--out NEW_DIR)",
-          step, (dir / "last_good.ckpt").string());
-    }
-  } catch (const std::exception& e) {
-    good = fmt::format("not kept (the replay failed: {})", e.what());
-  }
-  fs::remove_all(ro.out, ec);
-  io::VtkSeries(dir / "blown_up", vo).write_frame(r.sim());
-  io::CheckpointMeta meta;
-  meta.case_path = c.path;
-  meta.case_text = c.text;
-  meta.overrides = c.overrides;
-  meta.seed = c.simulation.seed;
-  meta.runner_state = encode(r.state());
-  meta.inputs = o.inputs;
-  io::write_checkpoint(dir / "blown_up.ckpt", r.sim(), meta);
-  std::fprintf(stderr,
-               "granum: kept in %s: the last good step: %s; the blown-up step: blown_up.ckpt and "
-               "blown_up/particles.pvd\n",
-               dir.string().c_str(), good.c_str());
-}
-
 int finish(Runner& r, const fs::path& out) {
   const RunOutcome res = r.run();
   if (res == RunOutcome::interrupted) {
@@ -166,7 +106,7 @@ int finish_or_keep(Runner& r, const fs::path& out, const CaseConfig& c, const Ru
     return finish(r, out);
   } catch (const BlowUpError&) {
     try {
-      keep_blow_up(r, out, c, o, resumed_from);
+      std::fprintf(stderr, "granum: %s\n", keep_blow_up(r, out, c, o.inputs, resumed_from).c_str());
     } catch (const std::exception& e) {
       std::fprintf(stderr, "granum: warning: the blown-up state could not be kept: %s\n", e.what());
     }
@@ -212,90 +152,25 @@ int cmd_check(const RunArgs& a) {
   });
 }
 
-std::string find_checkpoint(const std::string& path) {
-  fs::path p(path);
-  if (!fs::is_directory(p)) return path;
-  if (fs::is_directory(p / "checkpoints")) p /= "checkpoints";
-  fs::path best;
-  std::int64_t best_step = -1;
-  for (const auto& e : fs::directory_iterator(p)) {
-    const auto k = checkpoint_step(e.path().filename().string());  // stray names are not the run's
-    if (k && *k > best_step) {
-      best = e.path();
-      best_step = *k;
-    }
-  }
-  // a completed run's final.ckpt is written after every periodic one
-  if (fs::exists(p / "final.ckpt") &&
-      (best.empty() || fs::last_write_time(p / "final.ckpt") >= fs::last_write_time(best)))
-    best = p / "final.ckpt";
-  if (best.empty()) throw InputError(fmt::format("{}: no checkpoint (step_*.ckpt or final.ckpt) in this folder", path));
-  return best.string();
-}
-
 int cmd_restart(const RunArgs& a) {
   catch_stop_signals();
   return guarded([&] {
-    const fs::path ckpt = find_checkpoint(a.case_path);
-    const io::CheckpointMeta meta = io::read_checkpoint_meta(ckpt);
-    // the inputs the run began with: refused when changed, unless accepted (restart_guard.hpp)
-    std::vector<std::string> changed;
-    if (meta.has_inputs) changed = changed_inputs(meta.inputs);
-    if (!changed.empty() && !a.accept_changed) {
-      std::string all;
-      for (const auto& s : changed) all += "\n  " + s;
-      throw InputError(fmt::format(
-          "{}: cannot continue this run: an input changed since it began:{}\n  a continuation would not be the run "
-          "it continues. Restore the file, or pass --accept-changed to continue with the files as they are now (the "
-          "case text is always the one stored in the checkpoint)",
-          ckpt.string(), all));
-    }
-    // the case's path as the run resolved it (meta.case_path may be relative to another folder)
-    const std::string case_path = meta.has_inputs && !meta.inputs.empty() ? meta.inputs[0].path : meta.case_path;
-    // --set on a restart changes the case from here on (docs/cli.md, "Continuing a run")
-    std::vector<std::string> overrides = meta.overrides;
-    overrides.insert(overrides.end(), a.sets.begin(), a.sets.end());
-    CaseConfig c = parse_case(meta.case_text, case_path, overrides);
-    c.simulation.seed = meta.seed;
-    if (a.threads > 0) c.simulation.threads = a.threads;
-    set_threads(c.simulation.threads);
-    RunnerState st = decode_runner_state(meta.runner_state);
-    BuiltCase b = build_case(c, BuildOptions{false});
-    io::restore_checkpoint(ckpt, *b.sim);
-    // the run's folder is the one the checkpoint lies in, never the one stored in it: a copied
-    // folder continues in the copy, and the original is left alone
-    const fs::path from = run_folder_of(ckpt);
-    const fs::path out = a.out.empty() ? from : fs::path(a.out);
-    const auto later = later_checkpoints(out, b.sim->step_count());
-    if (!later.empty())
-      throw InputError(fmt::format(
-          "{}: {} holds a later checkpoint ({}) of this run; continuing from step {} there would overwrite the "
-          "later part of the run. Restart from the newest checkpoint (granum restart {}), or give --out NEW_DIR",
-          ckpt.string(), out.string(), later.back().filename().string(), b.sim->step_count(), out.string()));
-    remove_stale_temporaries(out);
+    RestartRequest q;
+    q.checkpoint = a.case_path;
+    q.out = a.out;
+    q.sets = a.sets;
+    q.threads = a.threads;
+    q.accept_changed = a.accept_changed;
+    PreparedRestart p = prepare_restart(q);
     RunOptions o;
-    o.out = out;
+    o.out = p.out;
     o.quiet = a.quiet;
     o.command_line = a.command_line;
-    o.inputs = case_inputs(c);
-    if (meta.has_inputs && !meta.inputs.empty()) o.inputs[0].path = meta.inputs[0].path;
-    Runner r(c, std::move(b), o);
-    for (const auto& s : changed) std::fprintf(stderr, "granum: warning: --accept-changed: %s\n", s.c_str());
-    const std::uint32_t at = st.stage;
-    r.resume(st, from, ckpt);
-    if (!a.sets.empty()) {
-      const CaseConfig before = parse_case(meta.case_text, case_path, meta.overrides);
-      const std::size_t k = first_changed_stage(before, c);
-      if (k >= c.stages.size() && at >= c.stages.size())
-        throw InputError(fmt::format(
-            "restart --set {}: the run is finished and the change touches none of its stages, so there is nothing to "
-            "continue; raise a stage's target, add load steps or stages, or start a new run",
-            a.sets.front()));
-      std::vector<std::string> names;
-      for (const auto& s : before.stages) names.push_back(s.name);
-      r.continue_at(k, names);
-    }
-    return finish_or_keep(r, out, c, o, ckpt);
+    o.inputs = p.inputs;
+    Runner r(p.config, std::move(p.built), o);
+    for (const auto& s : p.changed) std::fprintf(stderr, "granum: warning: --accept-changed: %s\n", s.c_str());
+    resume_restart(r, p, q);
+    return finish_or_keep(r, p.out, p.config, o, p.checkpoint);
   });
 }
 

@@ -40,7 +40,4 @@ struct KeyTable;
 int cmd_keys(const std::string& section, const std::vector<const KeyTable*>& extra = {});
 int cmd_plot(const std::string& run_dir);
 
-// The newest checkpoint in a run folder or its checkpoints/ folder (a file is returned as is).
-std::string find_checkpoint(const std::string& path);
-
 }  // namespace granum::app

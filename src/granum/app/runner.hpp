@@ -98,6 +98,7 @@ class Runner {
     return last_checkpoint_;
   }
   const RunnerState& state() const { return st_; }
+  const RunOptions& options() const { return o_; }
   // The lab tests' summaries (the lines `granum run` ends with) and what they missed.
   std::string summary();
   std::string missed() const;
