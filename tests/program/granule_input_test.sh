@@ -133,7 +133,9 @@ expect_bad() {  # NAME CASE FILE EXPECTED...: run and check both exit 2 and the 
     for want in "$@"; do
       [[ $out == *"$want"* ]] || { echo "$out" | head; fail "$name ($cmd): message lacks '$want'"; }
     done
-    (( SECONDS - t0 < 20 )) || fail "$name ($cmd): took $((SECONDS - t0)) s to refuse"
+    # a refusal comes before any step; the bound catches a run that went ahead (20 s flaked once
+    # when the whole suite loaded the 2 cores)
+    (( SECONDS - t0 < 45 )) || fail "$name ($cmd): took $((SECONDS - t0)) s to refuse"
   done
 }
 expect_bad missing load.toml no_such.csv "no_such.csv" "bad_missing.toml:"
