@@ -10,7 +10,8 @@
 #  - e0 and u at the target from the seated plate gap (series.csv), against run.json;
 #  - no pressure drop flagged in an unloading stage;
 #  - a test that misses its target exits 5 with status "incomplete";
-#  - seat_speed_factor scales the seat's speed limit.
+#  - seat_speed_factor scales the seat's speed limit;
+#  - seat_ramp_time loads the seat gradually: p_top never above the ramp's line, the seat no shorter.
 # Usage: oedometer_programme_test.sh GRANUM CASE WORK
 set -u
 granum=$1 case=$2 work=$3
@@ -148,6 +149,34 @@ v1, v2 = seat_top_speed(sys.argv[1]), seat_top_speed(sys.argv[2])
 print(f"  seat top speed {v1:.4g} m/s, with seat_speed_factor 0.5: {v2:.4g} m/s")
 if abs(v2 / v1 - 0.5) > 1e-3:
     print(f"FAIL seat_speed_factor 0.5: top speed {v2} against {v1} at factor 1 (ratio {v2 / v1})")
+    sys.exit(1)
+PY
+# seat_ramp_time = 0.3 s: the servo's target grows linearly from the plate's load at the seat's
+# start (0: it is above the sample) to seating_pressure, so p_top stays on or below that line at
+# every series row (the servo does not overshoot: alpha < 1), and the seat, judged against the full
+# seating pressure, cannot end before the line is within pressure_tolerance of it
+"$granum" run "$case" --out "$work/ramp" --quiet --set oedometer.seat_ramp_time=0.3 > "$work/ramp.out" 2>&1
+rc=$?
+[[ $rc == 0 ]] || { echo "FAIL: seat_ramp_time=0.3 run exited $rc"; cat "$work/ramp.out"; status=1; }
+/usr/bin/python3 - "$work/ramp" << 'PY' || status=1
+import csv, json, sys
+d = sys.argv[1]
+j = json.load(open(f"{d}/run.json"))
+cfg = j["case"]["oedometer"]
+ps, ramp, tol = cfg["seating_pressure"], cfg["seat_ramp_time"], cfg["pressure_tolerance"]
+s = next(s for s in j["summary"]["stages"] if s["name"] == "seat")
+rows = list(csv.reader(open(f"{d}/series.csv")))
+h = {k.split(" [")[0]: i for i, k in enumerate(rows[0])}
+seat = [(float(r[h["time"]]) - s["t_start"], float(r[h["oedo.p_top"]])) for r in rows[1:]
+        if s["t_start"] <= float(r[h["time"]]) <= s["t_end"]]
+excess = max(p - ps * min(1.0, t / ramp) for t, p in seat)
+length = s["t_end"] - s["t_start"]
+print(f"  seat_ramp_time {ramp} s: seat {length:.4g} s, p_top at most {excess:.3g} Pa above the ramp")
+if excess > tol * ps:
+    print(f"FAIL seat_ramp_time: p_top {excess} Pa above the ramp line (tolerance {tol * ps} Pa)")
+    sys.exit(1)
+if length < ramp * (1 - tol):
+    print(f"FAIL seat_ramp_time: the seat ended after {length} s, before the ramp reached seating_pressure")
     sys.exit(1)
 PY
 exit $status

@@ -157,11 +157,12 @@ void OedometerLab::warn_if_moving(LabContext& x) {
   const double rest = 0.5 * (mass / n) * v * v;
   const double ke = (sim.kinetic_energy() + sim.rotational_energy()) / n;
   if (ke > rest)
-    x.warn(fmt::format("oedometer: the sample is not at rest when the plate is seated: kinetic energy per grain "
-                       "{:.3g} J against {:.3g} J for the mean grain at the seating plate's speed {:.3g} m/s; the "
-                       "seat then measures the sample settling. End the stage before the seat at a lower "
-                       "kinetic_energy_per_grain_below (and a min_time of a few grain fall times)",
-                       ke, rest, v));
+    x.warn(
+        fmt::format("oedometer: the sample is not at rest when the plate is seated: kinetic energy per grain "
+                    "{:.3g} J against {:.3g} J for the mean grain at the seating plate's speed {:.3g} m/s; the "
+                    "seat then measures the sample settling. End the stage before the seat at a lower "
+                    "kinetic_energy_per_grain_below (and a min_time of a few grain fall times)",
+                    ke, rest, v));
 }
 
 // The plate's speed limit: the inertial number I = (v / h) d_mean sqrt(rho / p) held at half its
@@ -202,6 +203,11 @@ void OedometerLab::set_step_servo(LabContext& x, int k, double speed) {
   sv.alpha = e_.servo_alpha;
   sv.accel_time = e_.speed_ramp_time;
   sv.max_speed = speed;
+  // A gradual seating load (seat_ramp_time): measured on Sample 1 (examples/oedometer), a 0.3 s
+  // ramp ends the seat with the coordination 0.8 % below its value under the grains' weight,
+  // against 8.9 % when the target is 2 kPa from the start; the transient fall while the loose top
+  // yields is smaller too (20.5 % instead of 24.4 %, 1 ms means), the seat twice as long.
+  if (e_.programme[static_cast<std::size_t>(k)].branch == Branch::seat) sv.ramp_time = e_.seat_ramp_time;
   x.set_servo(top_, sv);
 }
 
@@ -386,8 +392,7 @@ void OedometerLab::end_stage(LabContext& x, const std::string& reason) {
       x.event("seated",
               fmt::format("p_top = {:.4g} Pa; coordination {:.4f} at the start, least {:.4f} over {:g} s "
                           "({:.3g} % lower; least sample {:.4f})",
-                          end.row.p_top, r_.seat_z0, r_.seat_zmin, e_.settle_window, 100 * drop,
-                          r_.seat_zmin_sampled));
+                          end.row.p_top, r_.seat_z0, r_.seat_zmin, e_.settle_window, 100 * drop, r_.seat_zmin_sampled));
     } else if (s.branch == Branch::load && s.pressure == e_.target_pressure && end.settled && !r_.target_reached) {
       r_.target_reached = true;
       r_.target = end.row;

@@ -130,6 +130,9 @@ const app::KeyTable& oedometer_keys() {
           {"seat_speed_factor", KeyType::number, "-", Range::open_closed(0, 1), 1, "",
            "programme: the seat's speed limit is this fraction of the quasi-static one at the seating "
            "pressure (the plate first pushes the loose top of the sample, at stresses far below it)"},
+          {"seat_ramp_time", KeyType::number, "s", Range::non_negative(), 0, "",
+           "programme: > 0: the seat's target pressure grows linearly from the plate's load at the seat's start "
+           "to seating_pressure over this time, so that the loose sample is loaded gradually (docs/oedometer.md)"},
           {"check_every", KeyType::integer, "steps", Range::closed(1, 1e6), 50, "",
            "programme: steps between the samples of the settlement criterion"},
           {"drop_threshold", KeyType::number, "-", Range::open(0, 1), 0.02, "",
@@ -201,9 +204,9 @@ std::shared_ptr<LabTestSpec> parse_oedometer(const app::TableReader& o, const ap
   e.seating_pressure = o.opt_number("seating_pressure").value_or(0);
 
   static const char* programme_keys[] = {
-      "first_load",      "unload_steps",       "reload",        "seat_gap",  "settlement_rate",
-      "settle_window",   "pressure_tolerance", "max_step_time", "max_speed", "servo_alpha",
-      "speed_ramp_time", "seat_speed_factor",  "check_every"};
+      "first_load",      "unload_steps",       "reload",         "seat_gap",   "settlement_rate",
+      "settle_window",   "pressure_tolerance", "max_step_time",  "max_speed",  "servo_alpha",
+      "speed_ramp_time", "seat_speed_factor",  "seat_ramp_time", "check_every"};
   if (!e.is_programme()) {
     for (const char* k : programme_keys)
       if (o.has(k))
@@ -228,6 +231,7 @@ std::shared_ptr<LabTestSpec> parse_oedometer(const app::TableReader& o, const ap
     e.servo_alpha = o.number_or_default("servo_alpha");
     e.speed_ramp_time = o.number_or_default("speed_ramp_time");
     e.seat_speed_factor = o.number_or_default("seat_speed_factor");
+    e.seat_ramp_time = o.number_or_default("seat_ramp_time");
     e.check_every = o.integer_or_default("check_every");
     if (e.max_step_time <= e.settle_window)
       o.fail("max_step_time",
@@ -323,7 +327,7 @@ void OedometerModule::config_json(app::JsonWriter& j) const {
     j.value("max_speed", e_.max_speed)
         .value("servo_alpha", e_.servo_alpha)
         .value("speed_ramp_time", e_.speed_ramp_time);
-    j.value("seat_speed_factor", e_.seat_speed_factor);
+    j.value("seat_speed_factor", e_.seat_speed_factor).value("seat_ramp_time", e_.seat_ramp_time);
     j.value("check_every", e_.check_every);
     j.begin_array("programme");
     for (const auto& p : e_.programme)

@@ -51,6 +51,7 @@ struct OedometerSpec {
   real_t servo_alpha = 0.5;              // [-]
   real_t speed_ramp_time = 1e-4;         // [s]
   real_t seat_speed_factor = 1;          // [-]: the seat's speed limit against the quasi-static one
+  real_t seat_ramp_time = 0;             // [s]: > 0: the seat's target pressure ramps up over this time
   std::int64_t check_every = 50;         // [steps]
   std::vector<ProgrammeStep> programme;  // generated: seat, loads, unloads, reloads
   std::string where;
