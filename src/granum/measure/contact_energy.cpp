@@ -54,7 +54,7 @@ ContactEnergy contact_energy(const sim::Simulation& sim) {
     g.m_eff = pc.rm[r].m_eff;
     g.r_min = std::min(p.radius[i], p.radius[j]);
     g.length = p.radius[i] + p.radius[j];
-    const auto [u_n, u_t] = row_energy(law, g, sim.pair(p.material[i], p.material[j]), pc.hist[r]);
+    const auto [u_n, u_t] = row_energy(law, g, sim.pair(p.material[i], p.material[j]), pc.hist.get(r));
     rows.emplace_back(pc.id_i[r], pc.id_j[r], u_n, u_t);
   }
   const std::size_t n_pairs = rows.size();
@@ -67,7 +67,7 @@ ContactEnergy contact_energy(const sim::Simulation& sim) {
     g.m_eff = p.mass[k];
     g.r_min = p.radius[k];
     g.length = p.radius[k];
-    const auto [u_n, u_t] = row_energy(law, g, sim.wall_pair(wc.w[r], p.material[k]), wc.hist[r]);
+    const auto [u_n, u_t] = row_energy(law, g, sim.wall_pair(wc.w[r], p.material[k]), wc.hist.get(r));
     rows.emplace_back(wc.id[r], static_cast<ident_t>(wc.w[r]), u_n, u_t);
   }
   std::sort(rows.begin(), rows.begin() + static_cast<std::ptrdiff_t>(n_pairs));

@@ -2,6 +2,9 @@
 // (contact/contact_law.hpp), the neighbour rebuild that feeds it, and the fixed-order gather.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
 
 #include "granum/integrate/velocity_verlet.hpp"
 #include "granum/sim/simulation.hpp"
@@ -9,14 +12,16 @@
 namespace granum::sim {
 
 namespace {
+// The id key of a row carried over a rebuild, and where its history waits (a row of old_h in
+// rebuild()): 24 bytes a touching row beside the old history columns, instead of a full copy.
 struct PairKey {
   ident_t a, b;
-  contact::ContactHistory h;
+  std::size_t h;
 };
 struct WallKey {
   ident_t a;
   int w;
-  contact::ContactHistory h;
+  std::size_t h;
 };
 
 // max(max_ratio, delta / r_min), dividing only where the quotient can be larger: when
@@ -34,18 +39,40 @@ void Simulation::rebuild() {
   const std::size_t n = p_.n_owned();
 
   // History of touching rows, keyed by ids; from a checkpoint on the first rebuild after restore.
+  // The keys point into old_h / old_wh: the rows' own history columns, taken over (no copy), or
+  // the checkpoint's histories.
   std::vector<PairKey> old;
   std::vector<WallKey> old_w;
+  HistoryColumns old_h = pc_.hist.layout(), old_wh = wc_.hist.layout();
   if (!pending_pairs_.empty() || !pending_walls_.empty()) {
-    for (const auto& s : pending_pairs_) old.push_back({s.a, s.b, s.h});
-    for (const auto& s : pending_walls_) old_w.push_back({s.a, s.w, s.h});
+    old_h.resize(pending_pairs_.size());
+    old_wh.resize(pending_walls_.size());
+    old.reserve(pending_pairs_.size());
+    old_w.reserve(pending_walls_.size());
+    for (std::size_t k = 0; k < pending_pairs_.size(); ++k) {
+      const auto& s = pending_pairs_[k];
+      old.push_back({s.a, s.b, k});
+      old_h.set(k, s.h);
+    }
+    for (std::size_t k = 0; k < pending_walls_.size(); ++k) {
+      const auto& s = pending_walls_[k];
+      old_w.push_back({s.a, s.w, k});
+      old_wh.set(k, s.h);
+    }
     pending_pairs_.clear();
     pending_walls_.clear();
   } else {
+    std::size_t touching = 0, touching_w = 0;
+    for (auto t : pc_.touching) touching += t;
+    for (auto t : wc_.touching) touching_w += t;
+    old.reserve(touching);
+    old_w.reserve(touching_w);
     for (std::size_t r = 0; r < pc_.size(); ++r)
-      if (pc_.touching[r]) old.push_back({pc_.id_i[r], pc_.id_j[r], pc_.hist[r]});
+      if (pc_.touching[r]) old.push_back({pc_.id_i[r], pc_.id_j[r], r});
     for (std::size_t r = 0; r < wc_.size(); ++r)
-      if (wc_.touching[r]) old_w.push_back({wc_.id[r], wc_.w[r], wc_.hist[r]});
+      if (wc_.touching[r]) old_w.push_back({wc_.id[r], wc_.w[r], r});
+    old_h.swap(pc_.hist);  // pc_.hist is left empty
+    old_wh.swap(wc_.hist);
   }
   std::sort(old.begin(), old.end(),
             [](const PairKey& x, const PairKey& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
@@ -55,14 +82,21 @@ void Simulation::rebuild() {
   if (cfg_.reorder_every > 0 && diag_.rebuilds % cfg_.reorder_every == 0 && n > 0)
     p_.permute(cells_.cell_order(p_, cfg_.domain, skin_));
 
-  cells_.build(p_, cfg_.domain, skin_, candidates_);
-  const std::size_t m = candidates_.size();
+  {
+    // The candidate pairs become the rows' slots: no second copy of the list is kept.
+    neighbor::PairList candidates;
+    cells_.build(p_, cfg_.domain, skin_, candidates);
+    pc_.i = std::move(candidates.i);
+    pc_.j = std::move(candidates.j);
+  }
+  const std::size_t m = pc_.i.size();
+  // The gather lists hold row << 1 | is_j and their offsets in 32 bits.
+  if (m > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max() / 2))
+    throw std::runtime_error("too many contact candidates (" + std::to_string(m) + ") for one process");
   pc_.resize(m);
 #pragma omp parallel for schedule(static) if (m >= cfg_.parallel_min)
   for (std::size_t r = 0; r < m; ++r) {
-    const index_t i = candidates_.i[r], j = candidates_.j[r];
-    pc_.i[r] = i;
-    pc_.j[r] = j;
+    const index_t i = pc_.i[r], j = pc_.j[r];
     pc_.id_i[r] = p_.id[static_cast<std::size_t>(i)];
     pc_.id_j[r] = p_.id[static_cast<std::size_t>(j)];
     pc_.rm[r] =
@@ -76,10 +110,13 @@ void Simulation::rebuild() {
     // its history if the pair has separated since (else a stale history would wait in the row
     // until the pair touched again, and the result would depend on the rebuild timing).
     if (it != old.end() && it->a == pc_.id_i[r] && it->b == pc_.id_j[r]) {
-      pc_.hist[r] = it->h;
+      pc_.hist.set(r, old_h.get(it->h));
       pc_.touching[r] = 1;
     }
   }
+
+  old_h = pc_.hist.layout();  // free the old history before the gather lists are built
+  std::vector<PairKey>().swap(old);
 
   // Gather lists, each sorted by partner id.
   pc_.start.assign(n + 1, 0);
@@ -90,22 +127,22 @@ void Simulation::rebuild() {
   for (std::size_t k = 0; k < n; ++k) pc_.start[k + 1] += pc_.start[k];
   pc_.refs.resize(2 * m);
   {
-    std::vector<std::int64_t> fill(pc_.start.begin(), pc_.start.end() - 1);
+    std::vector<std::int32_t> fill(pc_.start.begin(), pc_.start.end() - 1);
     for (std::size_t r = 0; r < m; ++r) {
       pc_.refs[static_cast<std::size_t>(fill[static_cast<std::size_t>(pc_.i[r])]++)] =
-          static_cast<std::int64_t>(r << 1);
+          static_cast<std::int32_t>(r << 1);
       pc_.refs[static_cast<std::size_t>(fill[static_cast<std::size_t>(pc_.j[r])]++)] =
-          static_cast<std::int64_t>((r << 1) | 1);
+          static_cast<std::int32_t>((r << 1) | 1);
     }
   }
 #pragma omp parallel for schedule(dynamic, 512) if (n >= cfg_.parallel_min)
   for (std::size_t k = 0; k < n; ++k) {
-    auto partner = [&](std::int64_t ref) {
+    auto partner = [&](std::int32_t ref) {
       const std::size_t r = static_cast<std::size_t>(ref >> 1);
       return (ref & 1) ? pc_.id_i[r] : pc_.id_j[r];
     };
     std::sort(pc_.refs.begin() + pc_.start[k], pc_.refs.begin() + pc_.start[k + 1],
-              [&](std::int64_t a, std::int64_t b) { return partner(a) < partner(b); });
+              [&](std::int32_t a, std::int32_t b) { return partner(a) < partner(b); });
   }
 
   // Wall rows: every (grain, wall) within the skin, per grain in wall order.
@@ -141,7 +178,7 @@ void Simulation::rebuild() {
                                    return key.a != v.first ? key.a < v.first : key.w < v.second;
                                  });
       if (it != old_w.end() && it->a == p_.id[k] && it->w == static_cast<int>(w)) {
-        wc_.hist[r] = it->h;
+        wc_.hist.set(r, old_wh.get(it->h));
         wc_.touching[r] = 1;  // as for pair rows above
       }
       ++r;
@@ -178,7 +215,7 @@ void Simulation::pair_forces() {
       if (dist2 >= rs * rs || dist2 == 0) {
         if (pc_.touching[r]) {
           pc_.touching[r] = 0;
-          pc_.hist[r] = {};
+          pc_.hist.clear(r);
           pc_.f[r] = {};
           pc_.t_i[r] = {};
           pc_.t_j[r] = {};
@@ -190,7 +227,9 @@ void Simulation::pair_forces() {
           contact::pair_geometry(d, std::sqrt(dist2), p_.radius[i], p_.radius[j], pc_.rm[r], p_.mass[i], p_.mass[j],
                                  p_.inv_inertia[i], p_.inv_inertia[j], p_.v[i], p_.v[j], p_.omega[i], p_.omega[j]);
       const auto& pp = pairs_[static_cast<std::size_t>(p_.material[i] * nm + p_.material[j])];
-      const contact::ContactForce cf = Law::evaluate(g, pp, pc_.hist[r], dt);
+      contact::ContactHistory h = pc_.hist.get(r);
+      const contact::ContactForce cf = Law::evaluate(g, pp, h, dt);
+      pc_.hist.set(r, h);
       pc_.touching[r] = 1;
       pc_.f[r] = cf.f;
       pc_.t_i[r] = cf.t_i;
@@ -218,7 +257,7 @@ void Simulation::wall_forces() {
       if (gap >= 0 || norm2(n) == 0) {
         if (wc_.touching[r]) {
           wc_.touching[r] = 0;
-          wc_.hist[r] = {};
+          wc_.hist.clear(r);
           wc_.f[r] = {};
           wc_.t[r] = {};
           wc_.overlap[r] = 0;
@@ -228,7 +267,9 @@ void Simulation::wall_forces() {
       const contact::ContactGeometry g = contact::wall_geometry(n, -gap, p_.radius[k], p_.mass[k], p_.inv_inertia[k],
                                                                 p_.v[k], p_.omega[k], wall.velocity);
       const auto& pp = wall_pairs_[static_cast<std::size_t>(wc_.w[r]) * nm + static_cast<std::size_t>(p_.material[k])];
-      const contact::ContactForce cf = Law::evaluate(g, pp, wc_.hist[r], dt);
+      contact::ContactHistory h = wc_.hist.get(r);
+      const contact::ContactForce cf = Law::evaluate(g, pp, h, dt);
+      wc_.hist.set(r, h);
       wc_.touching[r] = 1;
       wc_.f[r] = cf.f;
       wc_.t[r] = cf.t_i;
@@ -272,8 +313,8 @@ void Simulation::gather(bool kick) {
   for (std::size_t k = 0; k < n; ++k) {
     Vec3 f = p_.mass[k] * g, t{};
     int c = 0;
-    for (std::int64_t s = pc_.start[k]; s < pc_.start[k + 1]; ++s) {
-      const std::int64_t ref = pc_.refs[static_cast<std::size_t>(s)];
+    for (std::int32_t s = pc_.start[k]; s < pc_.start[k + 1]; ++s) {
+      const std::int32_t ref = pc_.refs[static_cast<std::size_t>(s)];
       const auto r = static_cast<std::size_t>(ref >> 1);
       if (!pc_.touching[r]) continue;
       ++c;

@@ -18,19 +18,65 @@
 
 namespace granum::sim {
 
+// The history of the rows, by part: xi for every model; the rolling torque and the incremental
+// tangential state only when the configured models keep them (keep_roll, keep_state, set from the
+// contact law at setup: sim/contact_forces.cpp). The other models never write those parts and
+// read them as 0, so the rows need not store them: for Hertz-Mindlin + cdt this is 24 bytes a
+// row instead of 88. get() and set() give and take the whole ContactHistory.
+struct HistoryColumns {
+  static_assert(sizeof(contact::ContactHistory) == 2 * sizeof(Vec3) + sizeof(contact::TangentialState),
+                "ContactHistory has a new part: store it here too (get, set, resize, clear)");
+  std::vector<Vec3> xi;
+  std::vector<Vec3> m_roll;                 // empty unless keep_roll
+  std::vector<contact::TangentialState> t;  // empty unless keep_state
+  bool keep_roll = true, keep_state = true;
+
+  GRANUM_INLINE contact::ContactHistory get(std::size_t r) const {
+    contact::ContactHistory h;
+    h.xi = xi[r];
+    if (keep_roll) h.m_roll = m_roll[r];
+    if (keep_state) h.t = t[r];
+    return h;
+  }
+  GRANUM_INLINE void set(std::size_t r, const contact::ContactHistory& h) {
+    xi[r] = h.xi;
+    if (keep_roll) m_roll[r] = h.m_roll;
+    if (keep_state) t[r] = h.t;
+  }
+  GRANUM_INLINE void clear(std::size_t r) { set(r, {}); }
+  void resize(std::size_t n) {  // all zero
+    xi.assign(n, {});
+    m_roll.assign(keep_roll ? n : 0, {});
+    t.assign(keep_state ? n : 0, {});
+  }
+  // An empty table with the same layout.
+  HistoryColumns layout() const {
+    HistoryColumns e;
+    e.keep_roll = keep_roll;
+    e.keep_state = keep_state;
+    return e;
+  }
+  void swap(HistoryColumns& o) noexcept {  // the rows only: both have the same layout
+    xi.swap(o.xi);
+    m_roll.swap(o.m_roll);
+    t.swap(o.t);
+  }
+};
+
 struct PairContacts {
   std::vector<index_t> i, j;  // slots; id_i < id_j
   std::vector<ident_t> id_i, id_j;
-  std::vector<contact::ContactHistory> hist;
+  HistoryColumns hist;
   // R* and m* of the pair, formed at the rebuild (contact::effective_radius_mass): they change
   // only when a radius or mass does, which needs a rebuild anyway. Saves a division per row.
   std::vector<contact::EffectiveRadiusMass> rm;
   std::vector<Vec3> f, t_i, t_j;  // force on i [N], torques [N m]
   std::vector<real_t> overlap;    // [m], 0 when apart
   std::vector<std::uint8_t> touching;
-  // Gather lists: rows of slot s are refs[start[s] .. start[s+1]), each (row << 1 | is_j).
-  std::vector<std::int64_t> start;
-  std::vector<std::int64_t> refs;
+  // Gather lists: rows of slot s are refs[start[s] .. start[s+1]), each (row << 1 | is_j); 32-bit
+  // (rebuild() checks that 2 rows fit).
+  std::vector<std::int32_t> start;
+  std::vector<std::int32_t> refs;
 
   std::size_t size() const { return i.size(); }
   void resize(std::size_t n) {
@@ -38,7 +84,7 @@ struct PairContacts {
     j.resize(n);
     id_i.resize(n);
     id_j.resize(n);
-    hist.assign(n, {});
+    hist.resize(n);
     rm.resize(n);
     f.assign(n, {});
     t_i.assign(n, {});
@@ -52,7 +98,7 @@ struct WallContacts {
   std::vector<index_t> p;  // slot
   std::vector<int> w;      // wall index
   std::vector<ident_t> id;
-  std::vector<contact::ContactHistory> hist;
+  HistoryColumns hist;
   std::vector<Vec3> f, t, x_c;  // force and torque on the grain [N], [N m]; contact point [m]
   std::vector<real_t> overlap;
   std::vector<std::uint8_t> touching;
@@ -64,7 +110,7 @@ struct WallContacts {
     p.resize(n);
     w.resize(n);
     id.resize(n);
-    hist.assign(n, {});
+    hist.resize(n);
     f.assign(n, {});
     t.assign(n, {});
     x_c.assign(n, {});

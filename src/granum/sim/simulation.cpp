@@ -16,6 +16,14 @@ Simulation::Simulation(state::MaterialTable materials, SimulationConfig cfg)
     : materials_(std::move(materials)), cfg_(std::move(cfg)) {
   if (!(cfg_.dt > 0)) throw std::invalid_argument("time step must be > 0");
   cells_.set_parallel_min(cfg_.parallel_min);
+  // History parts the configured models keep (sim/contact_table.hpp): the elastic rolling torque
+  // (epsd) and the incremental tangential state (mindlin_rescale, thornton_yin). Kept unless the
+  // model is one known not to use it, so that a new model stores its whole history by default.
+  using contact::RollingKind, contact::TangentialKind;
+  const bool roll = cfg_.law.rolling != RollingKind::none && cfg_.law.rolling != RollingKind::cdt;
+  const bool state = cfg_.law.tangential != TangentialKind::linear && cfg_.law.tangential != TangentialKind::mindlin;
+  pc_.hist.keep_roll = wc_.hist.keep_roll = roll;
+  pc_.hist.keep_state = wc_.hist.keep_state = state;
 }
 
 int Simulation::add_wall(const walls::Wall& w) {
@@ -265,7 +273,7 @@ std::vector<Simulation::SavedPairHistory> Simulation::saved_pair_history() const
   if (!pending_pairs_.empty() || !pending_walls_.empty()) return pending_pairs_;
   std::vector<SavedPairHistory> out;
   for (std::size_t r = 0; r < pc_.size(); ++r)
-    if (pc_.touching[r]) out.push_back({pc_.id_i[r], pc_.id_j[r], pc_.hist[r]});
+    if (pc_.touching[r]) out.push_back({pc_.id_i[r], pc_.id_j[r], pc_.hist.get(r)});
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.a != b.a ? a.a < b.a : a.b < b.b; });
   return out;
 }
@@ -274,7 +282,7 @@ std::vector<Simulation::SavedWallHistory> Simulation::saved_wall_history() const
   if (!pending_pairs_.empty() || !pending_walls_.empty()) return pending_walls_;  // as above
   std::vector<SavedWallHistory> out;
   for (std::size_t r = 0; r < wc_.size(); ++r)
-    if (wc_.touching[r]) out.push_back({wc_.id[r], wc_.w[r], wc_.hist[r]});
+    if (wc_.touching[r]) out.push_back({wc_.id[r], wc_.w[r], wc_.hist.get(r)});
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.w != b.w ? a.w < b.w : a.a < b.a; });
   return out;
 }

@@ -171,7 +171,6 @@ class Simulation {
   std::vector<state::PairParams> pairs_;       // materials x materials
   std::vector<state::PairParams> wall_pairs_;  // per wall x materials
   neighbor::CellList cells_;
-  neighbor::PairList candidates_;
   PairContacts pc_;
   WallContacts wc_;
   std::vector<Vec3> x_at_rebuild_;
