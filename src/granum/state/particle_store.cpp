@@ -10,7 +10,7 @@ ident_t ParticleStore::add(const ParticleInit& p, real_t density) {
   if (gid > max_ident)
     throw std::invalid_argument("particle id " + std::to_string(gid) +
                                 " exceeds the largest id, 2^53 - 1 = " + std::to_string(max_ident));
-  if (slot_of_.count(gid)) throw std::invalid_argument("particle id " + std::to_string(gid) + " is used twice");
+  if (slot_of(gid) >= 0) throw std::invalid_argument("particle id " + std::to_string(gid) + " is used twice");
   const real_t r = p.radius;
   const real_t m = density * (4.0 / 3.0) * pi * r * r * r;
   id.push_back(gid);
@@ -28,7 +28,6 @@ ident_t ParticleStore::add(const ParticleInit& p, real_t density) {
   contacts.push_back(0);
   ++n_owned_;
   next_id_ = std::max(next_id_, gid + 1);
-  slot_of_[gid] = static_cast<index_t>(id.size() - 1);
   // keep by_id_ sorted: appended ids are normally the largest
   if (by_id_.empty() || id[by_id_.back()] < gid) {
     by_id_.push_back(static_cast<index_t>(id.size() - 1));
@@ -73,19 +72,17 @@ void ParticleStore::remove(std::vector<index_t> slots) {
   permute(keep);
 }
 
+// A binary search of by_id_, which add() and rebuild_maps() keep sorted: no hash map of 40 bytes a
+// grain beside the store. O(log N); slot_of serves setup, checkpoints and bonds, not the step.
 index_t ParticleStore::slot_of(ident_t gid) const {
-  auto it = slot_of_.find(gid);
-  return it == slot_of_.end() ? -1 : it->second;
+  auto it = std::lower_bound(by_id_.begin(), by_id_.end(), gid,
+                             [this](index_t s, ident_t g) { return id[static_cast<std::size_t>(s)] < g; });
+  return it != by_id_.end() && id[static_cast<std::size_t>(*it)] == gid ? *it : -1;
 }
 
 void ParticleStore::rebuild_maps() {
-  slot_of_.clear();
-  slot_of_.reserve(id.size());
   by_id_.resize(id.size());
-  for (std::size_t k = 0; k < id.size(); ++k) {
-    slot_of_[id[k]] = static_cast<index_t>(k);
-    by_id_[k] = static_cast<index_t>(k);
-  }
+  for (std::size_t k = 0; k < id.size(); ++k) by_id_[k] = static_cast<index_t>(k);
   std::sort(by_id_.begin(), by_id_.end(), [this](index_t a, index_t b) { return id[a] < id[b]; });
 }
 

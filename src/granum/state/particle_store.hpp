@@ -6,7 +6,6 @@
 // never to a slot, so the arrays may be reordered for locality at any neighbour rebuild.
 #pragma once
 #include <cstddef>
-#include <unordered_map>
 #include <vector>
 
 #include "granum/core/quat.hpp"
@@ -58,7 +57,6 @@ class ParticleStore {
   void rebuild_maps();
   std::size_t n_owned_ = 0;
   ident_t next_id_ = 0;
-  std::unordered_map<ident_t, index_t> slot_of_;
   std::vector<index_t> by_id_;
 };
 
