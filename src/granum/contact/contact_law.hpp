@@ -19,6 +19,7 @@
 #pragma once
 #include <cmath>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "granum/contact/geometry.hpp"
@@ -74,6 +75,13 @@ template <class Normal, class Tangential, class Rolling>
 struct Law {
   using normal_model = Normal;
   using tangential_model = Tangential;
+  // History parts beyond xi that the models read or write (the rows store only those,
+  // sim/contact_table.hpp): the elastic rolling torque (epsd) and the incremental tangential state
+  // (mindlin_rescale, thornton_yin). True unless the model is one known not to use it, so that a
+  // new model keeps its whole history by default.
+  static constexpr bool keeps_roll = !std::is_same_v<Rolling, NoRolling> && !std::is_same_v<Rolling, CdtRolling>;
+  static constexpr bool keeps_state =
+      !std::is_same_v<Tangential, LinearTangential> && !std::is_same_v<Tangential, MindlinTangential>;
   // Force and torques on a touching pair (g.delta > 0); h is updated. No exception, no allocation.
   GRANUM_INLINE static ContactForce evaluate(const ContactGeometry& g, const state::PairParams& p, ContactHistory& h,
                                              real_t dt) {

@@ -215,7 +215,7 @@ void Simulation::pair_forces() {
       if (dist2 >= rs * rs || dist2 == 0) {
         if (pc_.touching[r]) {
           pc_.touching[r] = 0;
-          pc_.hist.clear(r);
+          pc_.hist.set_as<Law::keeps_roll, Law::keeps_state>(r, {});
           pc_.f[r] = {};
           pc_.t_i[r] = {};
           pc_.t_j[r] = {};
@@ -227,9 +227,9 @@ void Simulation::pair_forces() {
           contact::pair_geometry(d, std::sqrt(dist2), p_.radius[i], p_.radius[j], pc_.rm[r], p_.mass[i], p_.mass[j],
                                  p_.inv_inertia[i], p_.inv_inertia[j], p_.v[i], p_.v[j], p_.omega[i], p_.omega[j]);
       const auto& pp = pairs_[static_cast<std::size_t>(p_.material[i] * nm + p_.material[j])];
-      contact::ContactHistory h = pc_.hist.get(r);
+      contact::ContactHistory h = pc_.hist.get_as<Law::keeps_roll, Law::keeps_state>(r);
       const contact::ContactForce cf = Law::evaluate(g, pp, h, dt);
-      pc_.hist.set(r, h);
+      pc_.hist.set_as<Law::keeps_roll, Law::keeps_state>(r, h);
       pc_.touching[r] = 1;
       pc_.f[r] = cf.f;
       pc_.t_i[r] = cf.t_i;
@@ -257,7 +257,7 @@ void Simulation::wall_forces() {
       if (gap >= 0 || norm2(n) == 0) {
         if (wc_.touching[r]) {
           wc_.touching[r] = 0;
-          wc_.hist.clear(r);
+          wc_.hist.set_as<Law::keeps_roll, Law::keeps_state>(r, {});
           wc_.f[r] = {};
           wc_.t[r] = {};
           wc_.overlap[r] = 0;
@@ -267,9 +267,9 @@ void Simulation::wall_forces() {
       const contact::ContactGeometry g = contact::wall_geometry(n, -gap, p_.radius[k], p_.mass[k], p_.inv_inertia[k],
                                                                 p_.v[k], p_.omega[k], wall.velocity);
       const auto& pp = wall_pairs_[static_cast<std::size_t>(wc_.w[r]) * nm + static_cast<std::size_t>(p_.material[k])];
-      contact::ContactHistory h = wc_.hist.get(r);
+      contact::ContactHistory h = wc_.hist.get_as<Law::keeps_roll, Law::keeps_state>(r);
       const contact::ContactForce cf = Law::evaluate(g, pp, h, dt);
-      wc_.hist.set(r, h);
+      wc_.hist.set_as<Law::keeps_roll, Law::keeps_state>(r, h);
       wc_.touching[r] = 1;
       wc_.f[r] = cf.f;
       wc_.t[r] = cf.t_i;

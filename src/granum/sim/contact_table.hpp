@@ -44,6 +44,22 @@ struct HistoryColumns {
     if (keep_state) t[r] = h.t;
   }
   GRANUM_INLINE void clear(std::size_t r) { set(r, {}); }
+  // The same for a layout known at compile time (the contact loops, per Law: keep_roll ==
+  // Law::keeps_roll, keep_state == Law::keeps_state), without the tests of the flags.
+  template <bool Roll, bool State>
+  GRANUM_INLINE contact::ContactHistory get_as(std::size_t r) const {
+    contact::ContactHistory h;
+    h.xi = xi[r];
+    if constexpr (Roll) h.m_roll = m_roll[r];
+    if constexpr (State) h.t = t[r];
+    return h;
+  }
+  template <bool Roll, bool State>
+  GRANUM_INLINE void set_as(std::size_t r, const contact::ContactHistory& h) {
+    xi[r] = h.xi;
+    if constexpr (Roll) m_roll[r] = h.m_roll;
+    if constexpr (State) t[r] = h.t;
+  }
   void resize(std::size_t n) {  // all zero
     xi.assign(n, {});
     m_roll.assign(keep_roll ? n : 0, {});

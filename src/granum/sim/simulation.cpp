@@ -16,14 +16,12 @@ Simulation::Simulation(state::MaterialTable materials, SimulationConfig cfg)
     : materials_(std::move(materials)), cfg_(std::move(cfg)) {
   if (!(cfg_.dt > 0)) throw std::invalid_argument("time step must be > 0");
   cells_.set_parallel_min(cfg_.parallel_min);
-  // History parts the configured models keep (sim/contact_table.hpp): the elastic rolling torque
-  // (epsd) and the incremental tangential state (mindlin_rescale, thornton_yin). Kept unless the
-  // model is one known not to use it, so that a new model stores its whole history by default.
-  using contact::RollingKind, contact::TangentialKind;
-  const bool roll = cfg_.law.rolling != RollingKind::none && cfg_.law.rolling != RollingKind::cdt;
-  const bool state = cfg_.law.tangential != TangentialKind::linear && cfg_.law.tangential != TangentialKind::mindlin;
-  pc_.hist.keep_roll = wc_.hist.keep_roll = roll;
-  pc_.hist.keep_state = wc_.hist.keep_state = state;
+  // History parts the configured models keep (Law::keeps_roll, keeps_state; sim/contact_table.hpp).
+  contact::dispatch(cfg_.law, [&]<class Law>() {
+    pc_.hist.keep_roll = wc_.hist.keep_roll = Law::keeps_roll;
+    pc_.hist.keep_state = wc_.hist.keep_state = Law::keeps_state;
+    return 0;
+  });
 }
 
 int Simulation::add_wall(const walls::Wall& w) {
