@@ -508,7 +508,7 @@ class OedometerDict(TypedDict, total=False):
     speed_ramp_time: float
     # programme: the seat's speed limit is this fraction of the quasi-static one at the seating pressure (the plate first pushes the loose top of the sample, at stresses far below it)
     seat_speed_factor: float
-    # [s] programme: > 0: the seat's target pressure grows linearly from the plate's load at the seat's start to seating_pressure over this time, so that the loose sample is loaded gradually (docs/oedometer.md)
+    # [s] programme: > 0: the seat's target pressure grows linearly from the plate's load at the seat's start to seating_pressure over this time, so that the loose sample is loaded gradually; with settle_window it must end before max_step_time (docs/oedometer.md)
     seat_ramp_time: float
     # [steps] programme: steps between the samples of the settlement criterion
     check_every: int

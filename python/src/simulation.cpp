@@ -206,7 +206,7 @@ class Runner {
       {
         py::gil_scoped_release nogil;  // the replay of the last good step takes a while
         try {
-          kept = app::keep_blow_up(*r_, r_->options().out, *c_, r_->options().inputs, resumed_from_);
+          kept = app::keep_blow_up(*r_, *c_, resumed_from_);
         } catch (const std::exception& k) {
           kept = fmt::format("the blown-up state could not be kept: {}", k.what());
         }

@@ -179,4 +179,8 @@ if length < ramp * (1 - tol):
     print(f"FAIL seat_ramp_time: the seat ended after {length} s, before the ramp reached seating_pressure")
     sys.exit(1)
 PY
+# a ramp the seat cannot outlast: check refuses it, naming the key (as run does)
+out=$("$granum" check "$case" --set oedometer.seat_ramp_time=0.6 2>&1)
+rc=$?
+[[ $rc == 2 && $out == *"seat_ramp_time"*"could never settle"* ]] || { echo "FAIL: a ramp past max_step_time: exit $rc: $out"; status=1; }
 exit $status

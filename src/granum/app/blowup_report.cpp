@@ -132,8 +132,9 @@ std::string explain_blow_up(const std::string& engine_message, const CaseConfig&
 // inspection; a restart refuses its non-finite values), and last_good/ and blown_up/ ParaView
 // series (particles.pvd). The last good step is replayed, bitwise, from the run's last checkpoint
 // (or from the start) to the step before the blow-up: nothing is copied per step in the run.
-std::string keep_blow_up(const Runner& r, const std::filesystem::path& out, const CaseConfig& c,
-                         const std::vector<io::InputFile>& inputs, const std::filesystem::path& resumed_from) {
+std::string keep_blow_up(const Runner& r, const CaseConfig& c, const std::filesystem::path& resumed_from) {
+  const std::filesystem::path& out = r.options().out;
+  const std::vector<io::InputFile>& inputs = r.options().inputs;
   const std::filesystem::path dir = out / "blowup";
   std::error_code ec;
   std::filesystem::remove_all(dir, ec);

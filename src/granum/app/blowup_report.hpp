@@ -31,13 +31,12 @@ std::string explain_blow_up(const std::string& engine_message, const CaseConfig&
 
 class Runner;
 
-// After a blow-up, blowup/ in the run folder keeps the last good step and the blown-up one:
+// After a blow-up, blowup/ in the run's folder (its RunOptions::out) keeps the last good step and the blown-up one:
 // last_good.ckpt (restartable: granum restart DIR/blowup/last_good.ckpt), blown_up.ckpt (for
 // inspection; a restart refuses its non-finite values), and last_good/ and blown_up/ ParaView
 // series (particles.pvd). The last good step is replayed, bitwise, from the run's last checkpoint
 // (or `resumed_from`, or the start) to the step before the blow-up: nothing is copied per step in
 // the run. Returns the line that says what was kept ("kept in DIR: ...").
-std::string keep_blow_up(const Runner& r, const std::filesystem::path& out, const CaseConfig& c,
-                         const std::vector<io::InputFile>& inputs, const std::filesystem::path& resumed_from);
+std::string keep_blow_up(const Runner& r, const CaseConfig& c, const std::filesystem::path& resumed_from);
 
 }  // namespace granum::app

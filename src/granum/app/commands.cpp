@@ -100,13 +100,12 @@ int finish(Runner& r, const fs::path& out) {
 }
 
 // finish(), keeping the blown-up state when the engine blows up
-int finish_or_keep(Runner& r, const fs::path& out, const CaseConfig& c, const RunOptions& o,
-                   const fs::path& resumed_from) {
+int finish_or_keep(Runner& r, const fs::path& out, const CaseConfig& c, const fs::path& resumed_from) {
   try {
     return finish(r, out);
   } catch (const BlowUpError&) {
     try {
-      std::fprintf(stderr, "granum: %s\n", keep_blow_up(r, out, c, o.inputs, resumed_from).c_str());
+      std::fprintf(stderr, "granum: %s\n", keep_blow_up(r, c, resumed_from).c_str());
     } catch (const std::exception& e) {
       std::fprintf(stderr, "granum: warning: the blown-up state could not be kept: %s\n", e.what());
     }
@@ -134,7 +133,7 @@ int cmd_run(const RunArgs& a) {
     const std::vector<std::string> warnings = b.warnings;
     Runner r(c, std::move(b), o);
     try {
-      return finish_or_keep(r, out, c, o, {});
+      return finish_or_keep(r, out, c, {});
     } catch (const BlowUpError& e) {
       throw BlowUpError(with_unit_note(e.what(), warnings));  // a unit slip is the likely cause
     }
@@ -170,7 +169,7 @@ int cmd_restart(const RunArgs& a) {
     Runner r(p.config, std::move(p.built), o);
     for (const auto& s : p.changed) std::fprintf(stderr, "granum: warning: --accept-changed: %s\n", s.c_str());
     resume_restart(r, p, q);
-    return finish_or_keep(r, p.out, p.config, o, p.checkpoint);
+    return finish_or_keep(r, p.out, p.config, p.checkpoint);
   });
 }
 

@@ -132,7 +132,9 @@ const app::KeyTable& oedometer_keys() {
            "pressure (the plate first pushes the loose top of the sample, at stresses far below it)"},
           {"seat_ramp_time", KeyType::number, "s", Range::non_negative(), 0, "",
            "programme: > 0: the seat's target pressure grows linearly from the plate's load at the seat's start "
-           "to seating_pressure over this time, so that the loose sample is loaded gradually (docs/oedometer.md)"},
+           "to seating_pressure over this time, so that the loose sample is loaded gradually; with settle_window it "
+           "must "
+           "end before max_step_time (docs/oedometer.md)"},
           {"check_every", KeyType::integer, "steps", Range::closed(1, 1e6), 50, "",
            "programme: steps between the samples of the settlement criterion"},
           {"drop_threshold", KeyType::number, "-", Range::open(0, 1), 0.02, "",
@@ -236,6 +238,12 @@ std::shared_ptr<LabTestSpec> parse_oedometer(const app::TableReader& o, const ap
     if (e.max_step_time <= e.settle_window)
       o.fail("max_step_time",
              fmt::format("must exceed settle_window = {:g} s: a step is judged over that window", e.settle_window));
+    // the seat is judged against the full seating pressure, which the ramp reaches only at its end
+    if (e.seat_ramp_time + e.settle_window >= e.max_step_time)
+      o.fail("seat_ramp_time",
+             fmt::format("the seat could never settle: the ramp plus settle_window = {:g} s must end before "
+                         "max_step_time = {:g} s; shorten the ramp or raise max_step_time",
+                         e.settle_window, e.max_step_time));
     // the load steps: given, or doubling from first_load; the target is always the last
     std::vector<real_t> loads = e.load_steps;
     if (e.target_pressure == 0 && loads.empty())
