@@ -15,6 +15,8 @@ find_package(OpenMP REQUIRED)
 find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
+# Highway (Debian's libhwy-dev): the vectorised pair kernel, dispatched at run time.
+find_package(hwy CONFIG REQUIRED)
 # The Python module granum._core (python/, docs/python.md): on when pybind11 (Debian's pybind11-dev)
 # and the headers of /usr/bin/python3 are found; the C++ build does not need them.
 set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for")
@@ -43,6 +45,8 @@ add_library(granum_core
   src/granum/neighbor/neighbor_list.cpp
   src/granum/sim/simulation.cpp
   src/granum/sim/contact_forces.cpp
+  src/granum/sim/pair_kernel_simd.cpp
+  src/granum/sim/drift_kernel_simd.cpp
   src/granum/sim/bond_forces.cpp
   src/granum/sim/critical_step.cpp
   src/granum/generate/size_distribution.cpp
@@ -59,7 +63,7 @@ add_library(granum_core
 )
 add_library(granum::core ALIAS granum_core)
 target_include_directories(granum_core PUBLIC src)
-target_link_libraries(granum_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt)
+target_link_libraries(granum_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt PRIVATE hwy::hwy)
 target_compile_definitions(granum_core PUBLIC GRANUM_VERSION="${PROJECT_VERSION}")
 
 # I/O around the engine: ParaView output, checkpoints, particle import/export (src/granum/io).

@@ -21,6 +21,10 @@ granum_test(unit_sphere_wall unit unit/sphere_wall_test.cpp)
 granum_test(unit_granule unit unit/granule_test.cpp)
 granum_test(unit_crush_analysis unit unit/crush_analysis_test.cpp)
 granum_test(unit_phase_times unit unit/phase_times_test.cpp)
+granum_test(unit_pair_kernel_simd unit unit/pair_kernel_simd_test.cpp)
+target_link_libraries(unit_pair_kernel_simd PRIVATE hwy::hwy)
+granum_test(unit_drift_kernel_simd unit unit/drift_kernel_simd_test.cpp)
+target_link_libraries(unit_drift_kernel_simd PRIVATE hwy::hwy)
 
 
 add_subdirectory(verify)

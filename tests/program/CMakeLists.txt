@@ -24,6 +24,12 @@ add_test(NAME program_bad_inputs
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_corpus.sh $<TARGET_FILE:granum> ${CMAKE_CURRENT_SOURCE_DIR}/bad)
 set_tests_properties(program_bad_inputs PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=2")
 
+# the vector kernels against the scalar loops through the program, and no fused multiply-add
+add_test(NAME program_simd_bitwise
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/simd_bitwise_test.sh $<TARGET_FILE:granum> ${CMAKE_CURRENT_SOURCE_DIR}/cases
+                 ${CMAKE_CURRENT_BINARY_DIR}/simd_bitwise_work)
+set_tests_properties(program_simd_bitwise PROPERTIES LABELS unit ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 600)
+
 # kill -9 between checkpoints, restart, compare bitwise with an uninterrupted run
 add_test(NAME program_restart
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.sh $<TARGET_FILE:granum> ${CMAKE_CURRENT_SOURCE_DIR}/cases/restart.toml

@@ -1,7 +1,8 @@
 // Thread-count independence (ARCHITECTURE.md): a pour of 1000 polydisperse spheres into a box of
 // five planes (floor and four sides), Hertz-Mindlin + cdt, mu 0.5, e 0.5, over 10,000 steps, run
 // on one and on two OpenMP threads, must end in bitwise identical positions, velocities and spins
-// (compared by id with memcmp). The reference is the one-thread run itself: any reduction whose
+// (compared by id with memcmp), the one-thread run with the scalar contact loop and the two-thread
+// run with the vectorised one. The reference is the one-thread run itself: any reduction whose
 // order depends on the thread count would show up as a last-bit difference that then grows.
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -26,7 +27,7 @@ struct Final {
   std::int64_t max_contacts = 0, wall_contacts = 0, rebuilds = 0;
 };
 
-Final pour(int threads) {
+Final pour(int threads, bool simd) {
   omp_set_num_threads(threads);
   state::MaterialTable mt;
   mt.add(test::material(5e7, 0.3, 2500, 0.5, 0.5, 0.05));
@@ -35,6 +36,7 @@ Final pour(int threads) {
   cfg.law = contact::ContactLawConfig::preset("hertz_mindlin");
   cfg.dt = 1e-5;         // 0.26 of the Rayleigh step of the smallest grain (R = 1 mm)
   cfg.parallel_min = 0;  // every loop really runs on `threads` threads, however small
+  cfg.simd = simd;
   sim::Simulation s(mt, cfg);
   s.add_wall(test::plane({0, 0, 0}, {0, 0, 1}));
   s.add_wall(test::plane({0, 0, 0}, {1, 0, 0}));
@@ -79,9 +81,11 @@ Final pour(int threads) {
   return out;
 }
 
+// The two-thread run also uses the vectorised pair kernel (sim/pair_kernel_simd.hpp), the
+// one-thread run the scalar loop: both must give the same bits.
 TEST(ThreadCount, PourIsBitwiseIdenticalOnOneAndTwoThreads) {
-  const Final a = pour(1);
-  const Final b = pour(2);
+  const Final a = pour(1, false);
+  const Final b = pour(2, true);
   omp_set_num_threads(2);
   std::printf("[threads] pour: up to %lld grain contacts and %lld wall contacts, %lld neighbour rebuilds\n",
               static_cast<long long>(a.max_contacts), static_cast<long long>(a.wall_contacts),

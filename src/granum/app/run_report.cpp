@@ -56,7 +56,8 @@ std::string phase_line(const sim::Simulation& sim, const RunTimings& t) {
   if (wall <= 0 || ph.steps == 0) return {};
   const auto pct = [&](double x) { return 100 * x / wall; };
   std::string s =
-      fmt::format("time {:.3g} s: contacts {:.0f} %, walls {:.0f} %", wall, pct(ph.contacts), pct(ph.walls));
+      fmt::format("time {:.3g} s: contacts {:.0f} % ({} kernel), walls {:.0f} %", wall, pct(ph.contacts),
+                  sim.pair_kernel(), pct(ph.walls));
   if (ph.bonds > 0.005 * wall) s += fmt::format(", bonds {:.0f} %", pct(ph.bonds));
   s += fmt::format(
       ", neighbour lists {:.0f} % ({} rebuilds), integration {:.0f} %, gather {:.0f} %, outputs and protocol {:.0f} %",
@@ -344,7 +345,7 @@ std::string run_json(const CaseConfig& c, const BuiltCase& b, const RunnerState&
     j.value("contacts", ph.contacts).value("walls", ph.walls).value("bonds", ph.bonds);
     j.value("neighbor", ph.neighbor).value("integration", ph.integration).value("gather", ph.gather);
     j.value("outside_engine", std::max(0.0, t.segment_wall_seconds - ph.total()));
-    j.value("steps", ph.steps).value("rebuilds", ph.rebuilds);
+    j.value("steps", ph.steps).value("rebuilds", ph.rebuilds).value("pair_kernel", sim.pair_kernel());
     const double n = static_cast<double>(sim.particles().n_owned());
     j.value("grain_steps_per_second",
             t.segment_wall_seconds > 0 ? n * static_cast<double>(t.segment_steps) / t.segment_wall_seconds : 0.0);

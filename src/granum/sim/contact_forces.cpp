@@ -5,8 +5,10 @@
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 
 #include "granum/integrate/velocity_verlet.hpp"
+#include "granum/sim/pair_kernel_simd.hpp"
 #include "granum/sim/simulation.hpp"
 
 namespace granum::sim {
@@ -31,6 +33,16 @@ struct WallKey {
 GRANUM_INLINE real_t raise_overlap_ratio(real_t max_ratio, real_t delta, real_t r_min) {
   if (delta <= max_ratio * r_min * (1.0 - 1e-12)) return max_ratio;
   return std::max(max_ratio, delta / r_min);
+}
+
+// The vector kernel that evaluates Law exactly as Law::evaluate does, if there is one.
+template <class Law>
+constexpr SimdPairLaw simd_law() {
+  using L = contact::Law<contact::Hertz, contact::MindlinTangential, contact::CdtRolling>;
+  using L0 = contact::Law<contact::Hertz, contact::MindlinTangential, contact::NoRolling>;
+  if constexpr (std::is_same_v<Law, L>) return SimdPairLaw::hertz_mindlin_cdt;
+  if constexpr (std::is_same_v<Law, L0>) return SimdPairLaw::hertz_mindlin_no_rolling;
+  return SimdPairLaw::none;
 }
 }  // namespace
 
@@ -191,12 +203,20 @@ void Simulation::rebuild() {
     return wc_.w[ua] != wc_.w[ub] ? wc_.w[ua] < wc_.w[ub] : wc_.id[ua] < wc_.id[ub];
   });
 
+  uniform_material_ = n > 0 ? p_.material[0] : -1;
+  for (std::size_t k = 1; k < n && uniform_material_ >= 0; ++k)
+    if (p_.material[k] != uniform_material_) uniform_material_ = -1;
   x_at_rebuild_.assign(p_.x.begin(), p_.x.begin() + static_cast<std::ptrdiff_t>(n));
   wall_at_rebuild_.resize(nw);
   for (std::size_t w = 0; w < nw; ++w) wall_at_rebuild_[w] = walls_[w].displacement;
   resolve_bonds();  // slots changed with the reorder; bond rows are kept by id key
   need_rebuild_ = false;
   ++diag_.rebuilds;
+}
+
+const char* Simulation::pair_kernel() const {
+  const SimdPairLaw vec = contact::dispatch(cfg_.law, []<class Law>() { return simd_law<Law>(); });
+  return cfg_.simd && simd_enabled() && vec != SimdPairLaw::none ? simd_target() : "scalar";
 }
 
 void Simulation::pair_forces() {
@@ -206,8 +226,7 @@ void Simulation::pair_forces() {
   const Domain dom = cfg_.domain;
   real_t max_ratio = 0;
   contact::dispatch(cfg_.law, [&]<class Law>() {
-#pragma omp parallel for schedule(static) reduction(max : max_ratio) if (m >= cfg_.parallel_min)
-    for (std::size_t r = 0; r < m; ++r) {
+    auto row = [&](std::size_t r, real_t & ratio) __attribute__((always_inline)) {
       const auto i = static_cast<std::size_t>(pc_.i[r]), j = static_cast<std::size_t>(pc_.j[r]);
       const Vec3 d = dom.separation(p_.x[j], p_.x[i]);  // x_i - x_j
       const real_t dist2 = norm2(d);
@@ -221,7 +240,7 @@ void Simulation::pair_forces() {
           pc_.t_j[r] = {};
           pc_.overlap[r] = 0;
         }
-        continue;
+        return;
       }
       const contact::ContactGeometry g =
           contact::pair_geometry(d, std::sqrt(dist2), p_.radius[i], p_.radius[j], pc_.rm[r], p_.mass[i], p_.mass[j],
@@ -235,7 +254,43 @@ void Simulation::pair_forces() {
       pc_.t_i[r] = cf.t_i;
       pc_.t_j[r] = cf.t_j;
       pc_.overlap[r] = g.delta;
-      max_ratio = raise_overlap_ratio(max_ratio, g.delta, g.r_min);
+      ratio = raise_overlap_ratio(ratio, g.delta, g.r_min);
+    };
+    const SimdPairLaw vec = cfg_.simd && simd_enabled() ? simd_law<Law>() : SimdPairLaw::none;
+    if (vec == SimdPairLaw::none) {
+#pragma omp parallel for schedule(static) reduction(max : max_ratio) if (m >= cfg_.parallel_min)
+      for (std::size_t r = 0; r < m; ++r) row(r, max_ratio);
+      return 0;
+    }
+    // Blocks of rows, each in whole vectors and the rest by the scalar row: the same per-row
+    // results as the loop above, on any thread count and vector width (pair_kernel_simd.hpp).
+    PairKernelRows rows;
+    rows.i = pc_.i.data();
+    rows.j = pc_.j.data();
+    rows.rm = pc_.rm.data();
+    rows.x = p_.x.data();
+    rows.v = p_.v.data();
+    rows.omega = p_.omega.data();
+    rows.radius = p_.radius.data();
+    rows.inv_inertia = p_.inv_inertia.data();
+    rows.material = p_.material.data();
+    rows.n_materials = nm;
+    rows.uniform_pair = uniform_material_ >= 0 ? uniform_material_ * (nm + 1) : -1;
+    rows.pair_table = pair_table_simd_.data();
+    rows.xi = pc_.hist.xi.data();
+    rows.f = pc_.f.data();
+    rows.t_i = pc_.t_i.data();
+    rows.t_j = pc_.t_j.data();
+    rows.overlap = pc_.overlap.data();
+    rows.touching = pc_.touching.data();
+    rows.dt = dt;
+    rows.dom = dom;
+    constexpr std::size_t block = 512;
+    const std::size_t nblocks = (m + block - 1) / block;
+#pragma omp parallel for schedule(static) reduction(max : max_ratio) if (m >= cfg_.parallel_min)
+    for (std::size_t b = 0; b < nblocks; ++b) {
+      const std::size_t end = std::min(m, (b + 1) * block);
+      for (std::size_t r = pair_kernel_simd(vec, rows, b * block, end, max_ratio); r < end; ++r) row(r, max_ratio);
     }
     return 0;
   });

@@ -9,6 +9,8 @@
 #include "granum/core/error.hpp"
 #include "granum/integrate/time_step.hpp"
 #include "granum/integrate/velocity_verlet.hpp"
+#include "granum/sim/drift_kernel_simd.hpp"
+#include "granum/sim/pair_kernel_simd.hpp"
 
 namespace granum::sim {
 
@@ -61,6 +63,7 @@ void Simulation::prepare() {
       contact::prepare_pair(cfg_.law, pp);
       pairs_[static_cast<std::size_t>(a * nm + b)] = pp;
     }
+  pair_table_simd_ = simd_pair_table(pairs_);
   wall_pairs_.resize(walls_.size() * static_cast<std::size_t>(nm));
   for (std::size_t w = 0; w < walls_.size(); ++w)
     for (int m = 0; m < nm; ++m)
@@ -136,15 +139,40 @@ real_t Simulation::first_half() {
   const std::size_t n = p_.n_owned();
   const bool track = x_at_rebuild_.size() == n && !need_rebuild_;
   real_t maxd2 = 0;
-#pragma omp parallel for schedule(static) reduction(max : maxd2) if (n >= cfg_.parallel_min)
-  for (std::size_t k = 0; k < n; ++k) {
+  auto grain = [&](std::size_t k, real_t & m2) __attribute__((always_inline)) {
     p_.v[k] += (h * p_.inv_mass[k]) * p_.force[k];
     p_.omega[k] += (h * p_.inv_inertia[k]) * p_.torque[k];
     p_.x[k] += dt * p_.v[k];
     p_.q[k] = rotate_by(p_.q[k], p_.omega[k], dt);
     cfg_.domain.wrap(p_.x[k]);
     // displacement since the last rebuild, minimum image (a wrapped grain has not moved by L)
-    if (track) maxd2 = std::max(maxd2, norm2(cfg_.domain.separation(x_at_rebuild_[k], p_.x[k])));
+    if (track) m2 = std::max(m2, norm2(cfg_.domain.separation(x_at_rebuild_[k], p_.x[k])));
+  };
+  if (!(cfg_.simd && simd_enabled())) {
+#pragma omp parallel for schedule(static) reduction(max : maxd2) if (n >= cfg_.parallel_min)
+    for (std::size_t k = 0; k < n; ++k) grain(k, maxd2);
+    return std::sqrt(maxd2);
+  }
+  // In blocks, each in whole vectors and the rest by the loop above: the same bits
+  // (sim/drift_kernel_simd.hpp).
+  DriftRows rows;
+  rows.v = p_.v.data();
+  rows.omega = p_.omega.data();
+  rows.x = p_.x.data();
+  rows.q = p_.q.data();
+  rows.force = p_.force.data();
+  rows.torque = p_.torque.data();
+  rows.inv_mass = p_.inv_mass.data();
+  rows.inv_inertia = p_.inv_inertia.data();
+  rows.x_at_rebuild = track ? x_at_rebuild_.data() : nullptr;
+  rows.dt = dt;
+  rows.dom = cfg_.domain;
+  constexpr std::size_t block = 1024;
+  const std::size_t nblocks = (n + block - 1) / block;
+#pragma omp parallel for schedule(static) reduction(max : maxd2) if (n >= cfg_.parallel_min)
+  for (std::size_t b = 0; b < nblocks; ++b) {
+    const std::size_t end = std::min(n, (b + 1) * block);
+    for (std::size_t k = drift_kernel_simd(rows, b * block, end, maxd2); k < end; ++k) grain(k, maxd2);
   }
   return std::sqrt(maxd2);
 }

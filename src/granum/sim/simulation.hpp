@@ -30,6 +30,9 @@ struct SimulationConfig {
   // a loaded machine), more than the work of a few thousand grains. Tests of thread-count
   // independence set 0.
   std::size_t parallel_min = 4096;
+  // The vectorised pair kernel where the law has one (sim/pair_kernel_simd.hpp); bitwise the
+  // same results as the scalar loop, which tests compare it with.
+  bool simd = true;
 };
 
 struct Diagnostics {
@@ -149,6 +152,9 @@ class Simulation {
   // Evaluates forces for the current state without moving anything (needed once before the first
   // step; step() calls it by itself).
   void compute_forces();
+  // The instruction set the pair rows are evaluated with: the vector kernel's target (e.g. "AVX3",
+  // "AVX2") or "scalar" (the law has no vector kernel, or it is off; sim/pair_kernel_simd.hpp).
+  const char* pair_kernel() const;
 
  private:
   void prepare();
@@ -170,6 +176,8 @@ class Simulation {
   std::vector<walls::Wall> walls_;
   std::vector<state::PairParams> pairs_;       // materials x materials
   std::vector<state::PairParams> wall_pairs_;  // per wall x materials
+  std::vector<real_t> pair_table_simd_;        // pairs_ as the vector kernel reads them
+  int uniform_material_ = -1;                  // the grains' one material at the last rebuild, or -1
   neighbor::CellList cells_;
   PairContacts pc_;
   WallContacts wc_;

@@ -1,0 +1,35 @@
+// The vectorised first half of the step (Simulation::first_half): half kick, drift, rotation of
+// the orientation, periodic wrap and the largest displacement since the last rebuild, a SIMD
+// vector of grains at a time (Highway, run-time dispatch, as sim/pair_kernel_simd.hpp).
+//
+// Each lane performs the scalar loop's operations in the same order (integrate/velocity_verlet.hpp,
+// core/quat.hpp rotate_by, core/domain.hpp wrap and separation), so every width gives the
+// scalar result bit for bit. A vector with a grain whose half rotation angle per step exceeds
+// 1e-3 rad (rotate_by's trigonometric branch) rotates those orientations with rotate_by itself.
+#pragma once
+#include <cstddef>
+
+#include "granum/core/domain.hpp"
+#include "granum/core/quat.hpp"
+
+namespace granum::sim {
+
+struct DriftRows {
+  Vec3* v = nullptr;
+  Vec3* omega = nullptr;
+  Vec3* x = nullptr;
+  Quat* q = nullptr;
+  const Vec3* force = nullptr;
+  const Vec3* torque = nullptr;
+  const real_t* inv_mass = nullptr;
+  const real_t* inv_inertia = nullptr;
+  const Vec3* x_at_rebuild = nullptr;  // null: no displacement tracking
+  real_t dt = 0;
+  Domain dom;
+};
+
+// Grains [begin, end) in whole vectors; returns the first grain left for the scalar loop (fewer
+// than a vector) and raises maxd2 to the largest squared displacement of the grains done.
+std::size_t drift_kernel_simd(const DriftRows& rows, std::size_t begin, std::size_t end, real_t& maxd2);
+
+}  // namespace granum::sim

@@ -1,0 +1,290 @@
+// The vectorised pair kernel (pair_kernel_simd.hpp): Hertz + Mindlin + cdt or no rolling, one
+// SIMD vector of rows at a time. Highway compiles this file once per instruction set
+// (foreach_target.h) and dispatches at run time. Each block below names the scalar function it
+// mirrors; keep the operations and their order identical to it, or the results stop being bitwise
+// equal (tests/unit/pair_kernel_simd_test.cpp checks every width against the scalar row).
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+
+#include "granum/sim/pair_kernel_simd.hpp"
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "granum/sim/pair_kernel_simd.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
+namespace granum::sim {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+using D = hn::ScalableTag<double>;
+using V = hn::Vec<D>;
+using M = hn::Mask<D>;
+using DI = hn::RebindToSigned<D>;    // int64 lanes, gather indices
+using D32 = hn::Rebind<int32_t, D>;  // int32 lanes, as many as D
+
+struct V3 {
+  V x, y, z;
+};
+
+HWY_INLINE V3 load3(const D d, const Vec3* base, hn::Vec<DI> idx3) {
+  const real_t* p = &base->x;
+  return {hn::GatherIndex(d, p, idx3), hn::GatherIndex(d, p + 1, idx3), hn::GatherIndex(d, p + 2, idx3)};
+}
+HWY_INLINE V3 sub3(V3 a, V3 b) { return {hn::Sub(a.x, b.x), hn::Sub(a.y, b.y), hn::Sub(a.z, b.z)}; }
+HWY_INLINE V3 add3(V3 a, V3 b) { return {hn::Add(a.x, b.x), hn::Add(a.y, b.y), hn::Add(a.z, b.z)}; }
+HWY_INLINE V3 scale3(V3 a, V s) { return {hn::Mul(a.x, s), hn::Mul(a.y, s), hn::Mul(a.z, s)}; }  // a * s
+// core/vec3.hpp: dot = a.x b.x + a.y b.y + a.z b.z, left to right
+HWY_INLINE V dot3(V3 a, V3 b) { return hn::Add(hn::Add(hn::Mul(a.x, b.x), hn::Mul(a.y, b.y)), hn::Mul(a.z, b.z)); }
+HWY_INLINE V3 cross3(V3 a, V3 b) {
+  return {hn::Sub(hn::Mul(a.y, b.z), hn::Mul(a.z, b.y)), hn::Sub(hn::Mul(a.z, b.x), hn::Mul(a.x, b.z)),
+          hn::Sub(hn::Mul(a.x, b.y), hn::Mul(a.y, b.x))};
+}
+HWY_INLINE V3 select3(M m, V3 a, V3 b) {
+  return {hn::IfThenElse(m, a.x, b.x), hn::IfThenElse(m, a.y, b.y), hn::IfThenElse(m, a.z, b.z)};
+}
+HWY_INLINE V3 zero_unless3(M m, V3 a) {
+  return {hn::IfThenElseZero(m, a.x), hn::IfThenElseZero(m, a.y), hn::IfThenElseZero(m, a.z)};
+}
+
+// Domain::separation(x_j, x_i) along one axis: d -= L if d > L/2, else d += L if d < -L/2.
+HWY_INLINE V periodic_axis(V d, V half, V neg_half, V L) {
+  return hn::IfThenElse(hn::Gt(d, half), hn::Sub(d, L), hn::IfThenElse(hn::Lt(d, neg_half), hn::Add(d, L), d));
+}
+
+template <bool Cdt>
+size_t PairRows(const PairKernelRows& a, size_t begin, size_t end, real_t& max_ratio) {
+  const D d;
+  const DI di;
+  const D32 d32;
+  const size_t N = hn::Lanes(d);
+  const V zero = hn::Zero(d);
+  const V half = hn::Set(d, 0.5);
+  const V dt = hn::Set(d, a.dt);
+  V vmax = zero;
+  V per_half[3], per_neg_half[3], per_L[3];
+  for (int k = 0; k < 3; ++k) {
+    const real_t L = a.dom.hi[k] - a.dom.lo[k];
+    per_half[k] = hn::Set(d, 0.5 * L);
+    per_neg_half[k] = hn::Set(d, -0.5 * L);
+    per_L[k] = hn::Set(d, L);
+  }
+  const bool one_pair = a.n_materials == 1 || a.uniform_pair >= 0;
+  const real_t* pt = a.pair_table;
+  const real_t* pt1 = pt + (a.uniform_pair > 0 ? a.uniform_pair * kPairFields : 0);
+  size_t r = begin;
+  for (; r + N <= end; r += N) {
+    const auto i32 = hn::LoadU(d32, a.i + r);
+    const auto j32 = hn::LoadU(d32, a.j + r);
+    const auto ii = hn::PromoteTo(di, i32);
+    const auto jj = hn::PromoteTo(di, j32);
+    const auto i3 = hn::Add(hn::Add(ii, ii), ii);
+    const auto j3 = hn::Add(hn::Add(jj, jj), jj);
+
+    // pair_forces: d = x_i - x_j (minimum image), touching unless dist2 >= rs^2 or dist2 == 0
+    const V3 xi_ = load3(d, a.x, i3);
+    const V3 xj_ = load3(d, a.x, j3);
+    V3 dv = sub3(xi_, xj_);
+    if (a.dom.periodic[0]) dv.x = periodic_axis(dv.x, per_half[0], per_neg_half[0], per_L[0]);
+    if (a.dom.periodic[1]) dv.y = periodic_axis(dv.y, per_half[1], per_neg_half[1], per_L[1]);
+    if (a.dom.periodic[2]) dv.z = periodic_axis(dv.z, per_half[2], per_neg_half[2], per_L[2]);
+    const V dist2 = dot3(dv, dv);
+    const V r_i = hn::GatherIndex(d, a.radius, ii);
+    const V r_j = hn::GatherIndex(d, a.radius, jj);
+    const V rs = hn::Add(r_i, r_j);
+    const M touch = hn::Not(hn::Or(hn::Ge(dist2, hn::Mul(rs, rs)), hn::Eq(dist2, zero)));
+    if (hn::AllFalse(d, touch)) {
+      // As the scalar loop: a row that stopped touching is cleared; the others hold zeros.
+      for (size_t k = 0; k < N; ++k) {
+        if (!a.touching[r + k]) continue;
+        a.touching[r + k] = 0;
+        a.xi[r + k] = {};
+        a.f[r + k] = {};
+        a.t_i[r + k] = {};
+        a.t_j[r + k] = {};
+        a.overlap[r + k] = 0;
+      }
+      continue;
+    }
+
+    // contact::pair_geometry
+    const V dist = hn::Sqrt(dist2);
+    const V3 n = scale3(dv, hn::Div(hn::Set(d, 1.0), dist));
+    const V delta = hn::Sub(rs, dist);
+    const V lever_i = hn::Sub(r_i, hn::Mul(half, delta));
+    const V lever_j = hn::Sub(r_j, hn::Mul(half, delta));
+    V r_eff, m_eff;
+    hn::LoadInterleaved2(d, &a.rm[r].r_eff, r_eff, m_eff);
+    const V3 w_i = load3(d, a.omega, i3);
+    const V3 w_j = load3(d, a.omega, j3);
+    const V3 lever_w = add3(scale3(w_i, lever_i), scale3(w_j, lever_j));
+    const V3 v_rel = sub3(sub3(load3(d, a.v, i3), load3(d, a.v, j3)), cross3(lever_w, n));
+
+    // the pair's parameters
+    V E, G, gamma, mu, mu_roll, limit;
+    if (one_pair) {
+      E = hn::Set(d, pt1[pf_E]);
+      G = hn::Set(d, pt1[pf_G]);
+      gamma = hn::Set(d, pt1[pf_gamma]);
+      mu = hn::Set(d, pt1[pf_mu]);
+      mu_roll = hn::Set(d, pt1[pf_mu_roll]);
+      limit = hn::Set(d, pt1[pf_limit]);
+    } else {
+      const auto mi = hn::GatherIndex(d32, a.material, i32);
+      const auto mj = hn::GatherIndex(d32, a.material, j32);
+      const auto pidx32 = hn::Add(hn::Mul(mi, hn::Set(d32, a.n_materials)), mj);
+      const auto pidx = hn::ShiftLeft<3>(hn::PromoteTo(di, pidx32));  // * kPairFields
+      static_assert(kPairFields == 8);
+      E = hn::GatherIndex(d, pt + pf_E, pidx);
+      G = hn::GatherIndex(d, pt + pf_G, pidx);
+      gamma = hn::GatherIndex(d, pt + pf_gamma, pidx);
+      mu = hn::GatherIndex(d, pt + pf_mu, pidx);
+      mu_roll = hn::GatherIndex(d, pt + pf_mu_roll, pidx);
+      limit = hn::GatherIndex(d, pt + pf_limit, pidx);
+    }
+
+    // Hertz::evaluate
+    const V ca = hn::Sqrt(hn::Mul(r_eff, delta));
+    const V f_el = hn::Mul(hn::Mul(hn::Mul(hn::Set(d, 4.0 / 3.0), E), ca), delta);
+    const V s_n = hn::Mul(hn::Mul(hn::Set(d, 2.0), E), ca);
+
+    // Law::evaluate: normal force and damping limit
+    const V v_n = dot3(v_rel, n);
+    V f_n = hn::Sub(f_el, hn::Mul(hn::Mul(gamma, hn::Sqrt(hn::Mul(m_eff, s_n))), v_n));
+    f_n = hn::IfThenZeroElse(hn::And(hn::Gt(limit, zero), hn::Lt(f_n, zero)), f_n);
+    const V3 v_t = sub3(v_rel, scale3(n, v_n));
+
+    // rotate_into_plane (tangential/history.hpp)
+    V3 xi;
+    hn::LoadInterleaved3(d, &a.xi[r].x, xi.x, xi.y, xi.z);
+    {
+      const V len2 = dot3(xi, xi);
+      const V xn = dot3(xi, n);
+      const V3 t = sub3(xi, scale3(n, xn));
+      const V eps2 = hn::Mul(xn, xn);
+      const V eps = hn::Div(eps2, len2);
+      const V3 t_series =
+          scale3(t, hn::Add(hn::Set(d, 1.0), hn::Mul(eps, hn::Add(half, hn::Mul(hn::Set(d, 0.375), eps)))));
+      const V t2 = dot3(t, t);
+      const V3 t_exact = zero_unless3(hn::Gt(t2, zero), scale3(t, hn::Sqrt(hn::Div(len2, t2))));
+      const V3 rotated = select3(hn::Lt(eps2, hn::Mul(hn::Set(d, 0x1p-53), len2)), t,
+                                 select3(hn::Lt(eps2, hn::Mul(hn::Set(d, 1e-6), len2)), t_series, t_exact));
+      xi = select3(hn::Eq(len2, zero), xi, rotated);
+    }
+
+    // MindlinTangential::force and coulomb_spring_dashpot
+    const V k_t = hn::Mul(hn::Mul(hn::Set(d, 8.0), G), ca);
+    const V c_t = hn::Mul(gamma, hn::Sqrt(hn::Mul(m_eff, k_t)));
+    const V n_cap = hn::Abs(f_n);
+    xi = add3(xi, scale3(v_t, dt));
+    const V3 f_trial = sub3(scale3(xi, hn::Neg(k_t)), scale3(v_t, c_t));
+    const V f_max = hn::Mul(mu, n_cap);
+    const V f2 = dot3(f_trial, f_trial);
+    const M slip = hn::Gt(f2, hn::Mul(f_max, f_max));
+    const V3 f_slip = scale3(f_trial, hn::Div(f_max, hn::Sqrt(f2)));
+    const V3 xi_slip = zero_unless3(hn::Gt(k_t, zero), scale3(f_slip, hn::Div(hn::Set(d, -1.0), k_t)));
+    const V3 f_t = select3(slip, f_slip, f_trial);
+    xi = select3(slip, xi_slip, xi);
+
+    // CdtRolling::torque (or NoRolling: zero)
+    V3 m_r{zero, zero, zero};
+    if constexpr (Cdt) {
+      const V3 w_rel = sub3(w_i, w_j);
+      const V3 w = sub3(w_rel, scale3(n, dot3(w_rel, n)));
+      const V w2 = dot3(w, w);
+      const V iis = hn::Add(hn::GatherIndex(d, a.inv_inertia, ii), hn::GatherIndex(d, a.inv_inertia, jj));
+      const V m = hn::Mul(hn::Mul(mu_roll, hn::Abs(f_el)), r_eff);
+      const V wn = hn::Sqrt(w2);
+      const M cap = hn::Gt(hn::Mul(hn::Mul(m, iis), dt), wn);
+      const V3 m_cap = scale3(w, hn::Div(hn::Set(d, -1.0), hn::Mul(iis, dt)));
+      const V3 m_free = scale3(w, hn::Div(hn::Neg(m), wn));
+      m_r = zero_unless3(hn::Not(hn::Or(hn::Eq(w2, zero), hn::Eq(mu_roll, zero))), select3(cap, m_cap, m_free));
+    }
+
+    // Law::evaluate: totals
+    const V3 nxf = cross3(n, f_t);
+    const V3 f = add3(scale3(n, f_n), f_t);
+    const V3 t_i = add3(scale3(nxf, hn::Neg(lever_i)), m_r);
+    const V3 t_j = sub3(scale3(nxf, hn::Neg(lever_j)), m_r);
+
+    // Stores: touching rows get the results, the others zeros (what the scalar loop leaves).
+    const V3 fo = zero_unless3(touch, f), tio = zero_unless3(touch, t_i), tjo = zero_unless3(touch, t_j);
+    const V3 xo = zero_unless3(touch, xi);
+    hn::StoreInterleaved3(fo.x, fo.y, fo.z, d, &a.f[r].x);
+    hn::StoreInterleaved3(tio.x, tio.y, tio.z, d, &a.t_i[r].x);
+    hn::StoreInterleaved3(tjo.x, tjo.y, tjo.z, d, &a.t_j[r].x);
+    hn::StoreInterleaved3(xo.x, xo.y, xo.z, d, &a.xi[r].x);
+    hn::StoreU(hn::IfThenElseZero(touch, delta), d, a.overlap + r);
+    uint8_t bits[8] = {};
+    hn::StoreMaskBits(d, touch, bits);
+    for (size_t k = 0; k < N; ++k) a.touching[r + k] = static_cast<uint8_t>((bits[k / 8] >> (k % 8)) & 1);
+
+    // raise_overlap_ratio (contact_forces.cpp): the maximum of delta / min(R_i, R_j) over the
+    // touching rows; a NaN ratio leaves it unchanged there too.
+    const V r_min = hn::IfThenElse(hn::Lt(r_i, r_j), r_i, r_j);
+    const V ratio = hn::Div(delta, r_min);
+    vmax = hn::Max(vmax, hn::IfThenElseZero(hn::AndNot(hn::IsNaN(ratio), touch), ratio));
+  }
+  max_ratio = std::max(max_ratio, hn::GetLane(hn::MaxOfLanes(d, vmax)));
+  return r;
+}
+
+size_t PairRowsCdt(const PairKernelRows& a, size_t begin, size_t end, real_t* max_ratio) {
+  return PairRows<true>(a, begin, end, *max_ratio);
+}
+size_t PairRowsNoRolling(const PairKernelRows& a, size_t begin, size_t end, real_t* max_ratio) {
+  return PairRows<false>(a, begin, end, *max_ratio);
+}
+const char* TargetNameHere() { return hwy::TargetName(HWY_TARGET); }
+
+}  // namespace HWY_NAMESPACE
+}  // namespace granum::sim
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace granum::sim {
+
+HWY_EXPORT(PairRowsCdt);
+HWY_EXPORT(PairRowsNoRolling);
+HWY_EXPORT(TargetNameHere);
+
+std::vector<real_t> simd_pair_table(const std::vector<state::PairParams>& pairs) {
+  std::vector<real_t> t(pairs.size() * kPairFields, 0.0);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    real_t* row = t.data() + k * kPairFields;
+    row[pf_E] = pairs[k].E_eff;
+    row[pf_G] = pairs[k].G_eff;
+    row[pf_gamma] = pairs[k].gamma;
+    row[pf_mu] = pairs[k].mu;
+    row[pf_mu_roll] = pairs[k].mu_roll;
+    row[pf_limit] = pairs[k].limit_damping ? 1.0 : 0.0;
+  }
+  return t;
+}
+
+std::size_t pair_kernel_simd(SimdPairLaw law, const PairKernelRows& rows, std::size_t begin, std::size_t end,
+                             real_t& max_ratio) {
+  switch (law) {
+    case SimdPairLaw::hertz_mindlin_cdt:
+      return HWY_DYNAMIC_DISPATCH(PairRowsCdt)(rows, begin, end, &max_ratio);
+    case SimdPairLaw::hertz_mindlin_no_rolling:
+      return HWY_DYNAMIC_DISPATCH(PairRowsNoRolling)(rows, begin, end, &max_ratio);
+    default:
+      return begin;
+  }
+}
+
+bool simd_enabled() {
+  static const bool on = [] {
+    const char* s = std::getenv("GRANUM_SIMD");
+    return !(s && (std::strcmp(s, "off") == 0 || std::strcmp(s, "0") == 0));
+  }();
+  return on;
+}
+
+const char* simd_target() { return simd_enabled() ? HWY_DYNAMIC_DISPATCH(TargetNameHere)() : "off"; }
+
+}  // namespace granum::sim
+#endif

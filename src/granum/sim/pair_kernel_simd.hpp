@@ -1,0 +1,69 @@
+// The vectorised pair kernel: the rows of sim/contact_forces.cpp evaluated a SIMD vector at a
+// time (Highway, run-time dispatch: the widest instruction set the CPU has, e.g. AVX-512, AVX2,
+// SSE4, or one lane without Highway).
+//
+// Each lane performs the operations of the scalar row, the same ones in the same order
+// (contact/contact_law.hpp, geometry.hpp, normal/hertz.hpp, tangential/mindlin.hpp,
+// rolling/cdt.hpp), with -ffp-contract=off: IEEE addition, multiplication, division and square
+// root round the same in a vector lane as in a scalar register, so every width gives the scalar
+// result bit for bit. The scalar branches become masks: both sides are computed, the row's
+// side is selected. Rows that do not touch get exactly what the scalar loop leaves in them
+// (zero force, torques, overlap and history).
+//
+// Laws with a vector kernel: hertz normal, any damping (it only sets gamma), mindlin tangential,
+// cdt or no rolling: the `hertz_mindlin` preset and its variants. Other laws run the scalar loop.
+// GRANUM_SIMD=off in the environment turns the kernel off (the scalar loop then runs every law).
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "granum/contact/geometry.hpp"
+#include "granum/core/domain.hpp"
+#include "granum/state/material.hpp"
+
+namespace granum::sim {
+
+enum class SimdPairLaw { none, hertz_mindlin_cdt, hertz_mindlin_no_rolling };
+
+// Per material pair, the parameters the kernel reads, kPairFields doubles a pair (indexed
+// mat_i * n_materials + mat_j, like Simulation::pairs_).
+inline constexpr int kPairFields = 8;
+enum PairField { pf_E = 0, pf_G, pf_gamma, pf_mu, pf_mu_roll, pf_limit };
+std::vector<real_t> simd_pair_table(const std::vector<state::PairParams>& pairs);
+
+struct PairKernelRows {
+  const index_t* i = nullptr;
+  const index_t* j = nullptr;
+  const contact::EffectiveRadiusMass* rm = nullptr;
+  const Vec3* x = nullptr;
+  const Vec3* v = nullptr;
+  const Vec3* omega = nullptr;
+  const real_t* radius = nullptr;
+  const real_t* inv_inertia = nullptr;
+  const int* material = nullptr;
+  int n_materials = 1;
+  int uniform_pair = -1;               // >= 0: every row's pair is this one (all grains of one material)
+  const real_t* pair_table = nullptr;  // simd_pair_table()
+  Vec3* xi = nullptr;                  // history, read and written
+  Vec3* f = nullptr;
+  Vec3* t_i = nullptr;
+  Vec3* t_j = nullptr;
+  real_t* overlap = nullptr;
+  std::uint8_t* touching = nullptr;
+  real_t dt = 0;
+  Domain dom;
+};
+
+// Evaluates rows [begin, end) in whole vectors and returns the first row it left (fewer than one
+// vector remain: the caller evaluates them with the scalar row). max_ratio is raised to the
+// largest delta / min(R_i, R_j) of the touching rows done.
+std::size_t pair_kernel_simd(SimdPairLaw law, const PairKernelRows& rows, std::size_t begin, std::size_t end,
+                             real_t& max_ratio);
+
+// The instruction set the kernel dispatches to on this CPU (e.g. "AVX3", "AVX2"), or "off".
+const char* simd_target();
+// False when GRANUM_SIMD=off (or 0) is set in the environment.
+bool simd_enabled();
+
+}  // namespace granum::sim
