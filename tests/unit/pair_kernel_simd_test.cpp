@@ -223,4 +223,182 @@ TEST(PairKernelSimd, HertzMindlinNoRollingIsBitwiseTheScalarRowOnEveryTarget) {
       sim::SimdPairLaw::hertz_mindlin_no_rolling, "hertz+mindlin");
 }
 
+// Wall rows: a floor (plane), a cylinder around the grains and, in one row in 40, a disk wall
+// (the kernel leaves that vector to the scalar row). The reference is Simulation::wall_forces's
+// row: Wall::gap, contact::wall_geometry, Law::evaluate.
+struct WallCase {
+  std::vector<walls::Wall> walls;
+  std::vector<state::PairParams> pairs;  // wall x material
+  std::vector<index_t> p;
+  std::vector<int> w;
+  std::vector<Vec3> x, v, omega, xi, f, t, x_c;
+  std::vector<real_t> radius, mass, inv_inertia, overlap;
+  std::vector<int> material;
+  std::vector<std::uint8_t> touching;
+};
+
+WallCase random_walls(std::size_t m) {
+  WallCase c;
+  CounterRng rng{11, 2, 0};
+  walls::Wall floor;
+  floor.kind = walls::WallKind::plane;
+  floor.normal = {0, 0, 1};
+  floor.velocity = {0, 0, 0.01};
+  walls::Wall cyl;
+  cyl.kind = walls::WallKind::cylinder;
+  cyl.normal = {0, 0, 1};
+  cyl.radius = 0.005;
+  cyl.length = 0.004;
+  walls::Wall disk;
+  disk.kind = walls::WallKind::disk;
+  disk.point = {0, 0, 0.004};
+  disk.normal = {0, 0, -1};
+  disk.radius = 0.004;
+  c.walls = {floor, cyl, disk};
+  for (int w = 0; w < 3; ++w)
+    for (int mat = 0; mat < 2; ++mat) {
+      state::PairParams pp;
+      pp.E_eff = 7e7 * (1 + mat);
+      pp.G_eff = pp.E_eff / 2.5;
+      pp.mu = 0.2 + 0.1 * w;
+      pp.mu_roll = mat == 0 ? 0.05 : 0;
+      pp.gamma = 1.1;
+      pp.limit_damping = w == 1;
+      c.pairs.push_back(pp);
+    }
+  for (std::size_t r = 0; r < m; ++r) {
+    const real_t rad = rng.uniform(0.3e-3, 0.6e-3);
+    const int kind = static_cast<int>(r % 5);
+    const int w = r % 40 == 7 ? 2 : static_cast<int>(r % 2);
+    Vec3 x;
+    if (w == 0) {  // near the floor: touching or apart by up to 2 %
+      x = {rng.uniform(-0.004, 0.004), rng.uniform(-0.004, 0.004), rad * (1 + rng.uniform(-0.04, 0.02))};
+    } else {  // near the cylinder, some beyond its ends, one on its axis
+      const real_t phi = rng.uniform(0, 2 * pi), rho = 0.005 - rad * (1 + rng.uniform(-0.04, 0.02));
+      x = {rho * std::cos(phi), rho * std::sin(phi), rng.uniform(-0.0005, 0.0045)};
+      if (r % 97 == 3) x = {0, 0, 0.002};
+    }
+    c.x.push_back(x);
+    c.v.push_back({rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)});
+    const real_t ws = kind == 3 ? 0 : 200;
+    c.omega.push_back({rng.uniform(-ws, ws), rng.uniform(-ws, ws), rng.uniform(-ws, ws)});
+    const real_t mass = 2650 * 4.0 / 3.0 * pi * rad * rad * rad;
+    c.radius.push_back(rad);
+    c.mass.push_back(mass);
+    c.inv_inertia.push_back(1.0 / (0.4 * mass * rad * rad));
+    c.material.push_back(static_cast<int>(r % 3 == 0));
+    c.p.push_back(static_cast<index_t>(r));
+    c.w.push_back(w);
+    // A row that was not touching holds no history (the engine's invariant, contact_table.hpp).
+    const bool was = rng.uniform(0, 1) < 0.6;
+    const real_t h = !was || kind == 1 ? 0 : (kind == 2 ? 1e-4 : 1e-7) * rad;
+    c.xi.push_back(h == 0 ? Vec3{} : Vec3{h, -0.5 * h, 0.1 * h});  // out of the tangent plane: rotated first
+    c.touching.push_back(was);
+    c.f.push_back(was ? Vec3{1, 2, 3} : Vec3{});
+    c.t.push_back(was ? Vec3{4, 5, 6} : Vec3{});
+    c.x_c.push_back({7, 8, 9});  // kept where the row does not touch
+    c.overlap.push_back(was ? 1e-6 : 0);
+  }
+  return c;
+}
+
+template <class Law>
+void scalar_wall_row(WallCase& c, std::size_t r, real_t dt, real_t& ratio) {
+  const auto k = static_cast<std::size_t>(c.p[r]);
+  const walls::Wall& wall = c.walls[static_cast<std::size_t>(c.w[r])];
+  Vec3 n;
+  const real_t gap = wall.gap(c.x[k], c.radius[k], n);
+  if (gap >= 0 || norm2(n) == 0) {
+    if (c.touching[r]) {
+      c.touching[r] = 0;
+      c.xi[r] = c.f[r] = c.t[r] = {};
+      c.overlap[r] = 0;
+    }
+    return;
+  }
+  const contact::ContactGeometry g =
+      contact::wall_geometry(n, -gap, c.radius[k], c.mass[k], c.inv_inertia[k], c.v[k], c.omega[k], wall.velocity);
+  const auto& pp = c.pairs[static_cast<std::size_t>(c.w[r]) * 2 + static_cast<std::size_t>(c.material[k])];
+  contact::ContactHistory h;
+  h.xi = c.xi[r];
+  const contact::ContactForce cf = Law::evaluate(g, pp, h, dt);
+  c.xi[r] = h.xi;
+  c.touching[r] = 1;
+  c.f[r] = cf.f;
+  c.t[r] = cf.t_i;
+  c.x_c[r] = c.x[k] - g.lever_i * n;
+  c.overlap[r] = g.delta;
+  ratio = std::max(ratio, g.delta / g.r_min);
+}
+
+template <class Law>
+void check_walls(sim::SimdPairLaw law, const char* name) {
+  constexpr std::size_t m = 3001;
+  constexpr real_t dt = 2e-6;
+  for (std::int64_t target : hwy::SupportedAndGeneratedTargets()) {
+    hwy::SetSupportedTargetsForTest(target);
+    WallCase ref = random_walls(m), vec = random_walls(m);
+    std::vector<real_t> wall_table;
+    sim::fill_simd_wall_table(vec.walls, wall_table);
+    const std::vector<real_t> pair_table = sim::simd_pair_table(vec.pairs);
+    real_t ratio_ref = 0, ratio_vec = 0;
+    std::size_t by_scalar = 0;
+    for (int step = 0; step < 3; ++step) {
+      for (std::size_t r = 0; r < m; ++r) scalar_wall_row<Law>(ref, r, dt, ratio_ref);
+      sim::WallKernelRows a;
+      a.p = vec.p.data();
+      a.w = vec.w.data();
+      a.x = vec.x.data();
+      a.v = vec.v.data();
+      a.omega = vec.omega.data();
+      a.radius = vec.radius.data();
+      a.mass = vec.mass.data();
+      a.inv_inertia = vec.inv_inertia.data();
+      a.material = vec.material.data();
+      a.n_materials = 2;
+      a.wall_table = wall_table.data();
+      a.pair_table = pair_table.data();
+      a.xi = vec.xi.data();
+      a.f = vec.f.data();
+      a.t = vec.t.data();
+      a.x_c = vec.x_c.data();
+      a.overlap = vec.overlap.data();
+      a.touching = vec.touching.data();
+      a.dt = dt;
+      for (std::size_t r = 0; r < m;) {  // as Simulation::wall_forces
+        r = sim::wall_kernel_simd(law, a, r, m, ratio_vec);
+        for (const std::size_t stop = std::min(m, r + 8); r < stop; ++r, ++by_scalar)
+          scalar_wall_row<Law>(vec, r, dt, ratio_vec);
+      }
+    }
+    int differ = 0, touching = 0;
+    for (std::size_t r = 0; r < m; ++r) {
+      touching += ref.touching[r];
+      const bool eq = same(ref.f[r], vec.f[r]) && same(ref.t[r], vec.t[r]) && same(ref.xi[r], vec.xi[r]) &&
+                      same(ref.x_c[r], vec.x_c[r]) && ref.touching[r] == vec.touching[r] &&
+                      std::memcmp(&ref.overlap[r], &vec.overlap[r], sizeof(real_t)) == 0;
+      if (!eq && differ++ < 3)
+        ADD_FAILURE() << name << " walls on " << hwy::TargetName(target) << ": row " << r << " (wall " << ref.w[r]
+                      << ") differs: f " << ref.f[r].x << " vs " << vec.f[r].x;
+    }
+    EXPECT_EQ(differ, 0) << name << " walls on " << hwy::TargetName(target);
+    EXPECT_EQ(std::memcmp(&ratio_ref, &ratio_vec, sizeof(real_t)), 0);
+    EXPECT_GT(touching, static_cast<int>(m / 3));
+    EXPECT_LT(touching, static_cast<int>(m));
+    EXPECT_LT(by_scalar, m);  // most rows ran in the kernel
+    std::printf(
+        "[simd] %s wall rows on %s: %zu rows, %d touching, %zu row evaluations by the scalar row (disk "
+        "walls, tails), bitwise equal\n",
+        name, hwy::TargetName(target), m, touching, by_scalar);
+  }
+  hwy::SetSupportedTargetsForTest(0);
+}
+
+TEST(PairKernelSimd, WallRowsAreBitwiseTheScalarRowOnEveryTarget) {
+  check_walls<contact::Law<contact::Hertz, contact::MindlinTangential, contact::CdtRolling>>(
+      sim::SimdPairLaw::hertz_mindlin_cdt, "hertz+mindlin+cdt");
+  check_walls<contact::Law<contact::Hertz, contact::MindlinTangential, contact::NoRolling>>(
+      sim::SimdPairLaw::hertz_mindlin_no_rolling, "hertz+mindlin");
+}
+
 }  // namespace

@@ -303,8 +303,7 @@ void Simulation::wall_forces() {
   const real_t dt = cfg_.dt;
   real_t max_ratio = diag_.max_overlap_ratio;
   contact::dispatch(cfg_.law, [&]<class Law>() {
-#pragma omp parallel for schedule(static) reduction(max : max_ratio) if (m >= cfg_.parallel_min)
-    for (std::size_t r = 0; r < m; ++r) {
+    auto row = [&](std::size_t r, real_t & ratio) __attribute__((always_inline)) {
       const auto k = static_cast<std::size_t>(wc_.p[r]);
       const auto& wall = walls_[static_cast<std::size_t>(wc_.w[r])];
       Vec3 n;
@@ -317,7 +316,7 @@ void Simulation::wall_forces() {
           wc_.t[r] = {};
           wc_.overlap[r] = 0;
         }
-        continue;
+        return;
       }
       const contact::ContactGeometry g = contact::wall_geometry(n, -gap, p_.radius[k], p_.mass[k], p_.inv_inertia[k],
                                                                 p_.v[k], p_.omega[k], wall.velocity);
@@ -330,7 +329,46 @@ void Simulation::wall_forces() {
       wc_.t[r] = cf.t_i;
       wc_.x_c[r] = p_.x[k] - g.lever_i * n;
       wc_.overlap[r] = g.delta;
-      max_ratio = raise_overlap_ratio(max_ratio, g.delta, g.r_min);
+      ratio = raise_overlap_ratio(ratio, g.delta, g.r_min);
+    };
+    const SimdPairLaw vec = cfg_.simd && simd_enabled() ? simd_law<Law>() : SimdPairLaw::none;
+    if (vec == SimdPairLaw::none) {
+#pragma omp parallel for schedule(static) reduction(max : max_ratio) if (m >= cfg_.parallel_min)
+      for (std::size_t r = 0; r < m; ++r) row(r, max_ratio);
+      return 0;
+    }
+    // As pair_forces(): blocks in whole vectors, the rest (and vectors with a disk or sphere wall)
+    // by the scalar row.
+    fill_simd_wall_table(walls_, wall_table_simd_);
+    WallKernelRows rows;
+    rows.p = wc_.p.data();
+    rows.w = wc_.w.data();
+    rows.x = p_.x.data();
+    rows.v = p_.v.data();
+    rows.omega = p_.omega.data();
+    rows.radius = p_.radius.data();
+    rows.mass = p_.mass.data();
+    rows.inv_inertia = p_.inv_inertia.data();
+    rows.material = p_.material.data();
+    rows.n_materials = static_cast<int>(nm);
+    rows.wall_table = wall_table_simd_.data();
+    rows.pair_table = wall_pair_table_simd_.data();
+    rows.xi = wc_.hist.xi.data();
+    rows.f = wc_.f.data();
+    rows.t = wc_.t.data();
+    rows.x_c = wc_.x_c.data();
+    rows.overlap = wc_.overlap.data();
+    rows.touching = wc_.touching.data();
+    rows.dt = dt;
+    constexpr std::size_t block = 512;
+    const std::size_t nblocks = (m + block - 1) / block;
+#pragma omp parallel for schedule(static) reduction(max : max_ratio) if (m >= cfg_.parallel_min)
+    for (std::size_t b = 0; b < nblocks; ++b) {
+      const std::size_t end = std::min(m, (b + 1) * block);
+      for (std::size_t r = b * block; r < end;) {
+        r = wall_kernel_simd(vec, rows, r, end, max_ratio);
+        for (const std::size_t stop = std::min(end, r + 8); r < stop; ++r) row(r, max_ratio);
+      }
     }
     return 0;
   });

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 
 #include "granum/sim/pair_kernel_simd.hpp"
 
@@ -52,6 +53,86 @@ HWY_INLINE V3 zero_unless3(M m, V3 a) {
 // Domain::separation(x_j, x_i) along one axis: d -= L if d > L/2, else d += L if d < -L/2.
 HWY_INLINE V periodic_axis(V d, V half, V neg_half, V L) {
   return hn::IfThenElse(hn::Gt(d, half), hn::Sub(d, L), hn::IfThenElse(hn::Lt(d, neg_half), hn::Add(d, L), d));
+}
+
+struct Params {
+  V E, G, gamma, mu, mu_roll, limit;
+};
+struct LawOut {
+  V3 f, t_i, t_j, xi;
+};
+
+// Law<Hertz, MindlinTangential, CdtRolling or NoRolling>::evaluate (contact/contact_law.hpp) on
+// the geometry of contact::pair_geometry or contact::wall_geometry: the force on i, the torques,
+// and the history xi after the step.
+template <bool Cdt>
+HWY_INLINE LawOut evaluate_law(const D d, const V3 n, const V delta, const V r_eff, const V m_eff, const V lever_i,
+                               const V lever_j, const V3 v_rel, const V3 w_rel, const V iis, const Params& pp,
+                               const V3 xi_in, const V dt) {
+  const V zero = hn::Zero(d);
+  const V half = hn::Set(d, 0.5);
+  const auto& [E, G, gamma, mu, mu_roll, limit] = pp;
+  // Hertz::evaluate
+  const V ca = hn::Sqrt(hn::Mul(r_eff, delta));
+  const V f_el = hn::Mul(hn::Mul(hn::Mul(hn::Set(d, 4.0 / 3.0), E), ca), delta);
+  const V s_n = hn::Mul(hn::Mul(hn::Set(d, 2.0), E), ca);
+
+  // Law::evaluate: normal force and damping limit
+  const V v_n = dot3(v_rel, n);
+  V f_n = hn::Sub(f_el, hn::Mul(hn::Mul(gamma, hn::Sqrt(hn::Mul(m_eff, s_n))), v_n));
+  f_n = hn::IfThenZeroElse(hn::And(hn::Gt(limit, zero), hn::Lt(f_n, zero)), f_n);
+  const V3 v_t = sub3(v_rel, scale3(n, v_n));
+
+  // rotate_into_plane (tangential/history.hpp)
+  V3 xi = xi_in;
+  {
+    const V len2 = dot3(xi, xi);
+    const V xn = dot3(xi, n);
+    const V3 t = sub3(xi, scale3(n, xn));
+    const V eps2 = hn::Mul(xn, xn);
+    const V eps = hn::Div(eps2, len2);
+    const V3 t_series =
+        scale3(t, hn::Add(hn::Set(d, 1.0), hn::Mul(eps, hn::Add(half, hn::Mul(hn::Set(d, 0.375), eps)))));
+    const V t2 = dot3(t, t);
+    const V3 t_exact = zero_unless3(hn::Gt(t2, zero), scale3(t, hn::Sqrt(hn::Div(len2, t2))));
+    const V3 rotated = select3(hn::Lt(eps2, hn::Mul(hn::Set(d, 0x1p-53), len2)), t,
+                               select3(hn::Lt(eps2, hn::Mul(hn::Set(d, 1e-6), len2)), t_series, t_exact));
+    xi = select3(hn::Eq(len2, zero), xi, rotated);
+  }
+
+  // MindlinTangential::force and coulomb_spring_dashpot
+  const V k_t = hn::Mul(hn::Mul(hn::Set(d, 8.0), G), ca);
+  const V c_t = hn::Mul(gamma, hn::Sqrt(hn::Mul(m_eff, k_t)));
+  const V n_cap = hn::Abs(f_n);
+  xi = add3(xi, scale3(v_t, dt));
+  const V3 f_trial = sub3(scale3(xi, hn::Neg(k_t)), scale3(v_t, c_t));
+  const V f_max = hn::Mul(mu, n_cap);
+  const V f2 = dot3(f_trial, f_trial);
+  const M slip = hn::Gt(f2, hn::Mul(f_max, f_max));
+  const V3 f_slip = scale3(f_trial, hn::Div(f_max, hn::Sqrt(f2)));
+  const V3 xi_slip = zero_unless3(hn::Gt(k_t, zero), scale3(f_slip, hn::Div(hn::Set(d, -1.0), k_t)));
+  const V3 f_t = select3(slip, f_slip, f_trial);
+  xi = select3(slip, xi_slip, xi);
+
+  // CdtRolling::torque (or NoRolling: zero)
+  V3 m_r{zero, zero, zero};
+  if constexpr (Cdt) {
+    const V3 w = sub3(w_rel, scale3(n, dot3(w_rel, n)));
+    const V w2 = dot3(w, w);
+    const V m = hn::Mul(hn::Mul(mu_roll, hn::Abs(f_el)), r_eff);
+    const V wn = hn::Sqrt(w2);
+    const M cap = hn::Gt(hn::Mul(hn::Mul(m, iis), dt), wn);
+    const V3 m_cap = scale3(w, hn::Div(hn::Set(d, -1.0), hn::Mul(iis, dt)));
+    const V3 m_free = scale3(w, hn::Div(hn::Neg(m), wn));
+    m_r = zero_unless3(hn::Not(hn::Or(hn::Eq(w2, zero), hn::Eq(mu_roll, zero))), select3(cap, m_cap, m_free));
+  }
+
+  // Law::evaluate: totals
+  const V3 nxf = cross3(n, f_t);
+  const V3 f = add3(scale3(n, f_n), f_t);
+  const V3 t_i = add3(scale3(nxf, hn::Neg(lever_i)), m_r);
+  const V3 t_j = sub3(scale3(nxf, hn::Neg(lever_j)), m_r);  // unused for a wall (lever_j = 0)
+  return {f, t_i, t_j, xi};
 }
 
 template <bool Cdt>
@@ -123,7 +204,8 @@ size_t PairRows(const PairKernelRows& a, size_t begin, size_t end, real_t& max_r
     const V3 v_rel = sub3(sub3(load3(d, a.v, i3), load3(d, a.v, j3)), cross3(lever_w, n));
 
     // the pair's parameters
-    V E, G, gamma, mu, mu_roll, limit;
+    Params pp;
+    auto& [E, G, gamma, mu, mu_roll, limit] = pp;
     if (one_pair) {
       E = hn::Set(d, pt1[pf_E]);
       G = hn::Set(d, pt1[pf_G]);
@@ -145,69 +227,15 @@ size_t PairRows(const PairKernelRows& a, size_t begin, size_t end, real_t& max_r
       limit = hn::GatherIndex(d, pt + pf_limit, pidx);
     }
 
-    // Hertz::evaluate
-    const V ca = hn::Sqrt(hn::Mul(r_eff, delta));
-    const V f_el = hn::Mul(hn::Mul(hn::Mul(hn::Set(d, 4.0 / 3.0), E), ca), delta);
-    const V s_n = hn::Mul(hn::Mul(hn::Set(d, 2.0), E), ca);
-
-    // Law::evaluate: normal force and damping limit
-    const V v_n = dot3(v_rel, n);
-    V f_n = hn::Sub(f_el, hn::Mul(hn::Mul(gamma, hn::Sqrt(hn::Mul(m_eff, s_n))), v_n));
-    f_n = hn::IfThenZeroElse(hn::And(hn::Gt(limit, zero), hn::Lt(f_n, zero)), f_n);
-    const V3 v_t = sub3(v_rel, scale3(n, v_n));
-
-    // rotate_into_plane (tangential/history.hpp)
-    V3 xi;
-    hn::LoadInterleaved3(d, &a.xi[r].x, xi.x, xi.y, xi.z);
-    {
-      const V len2 = dot3(xi, xi);
-      const V xn = dot3(xi, n);
-      const V3 t = sub3(xi, scale3(n, xn));
-      const V eps2 = hn::Mul(xn, xn);
-      const V eps = hn::Div(eps2, len2);
-      const V3 t_series =
-          scale3(t, hn::Add(hn::Set(d, 1.0), hn::Mul(eps, hn::Add(half, hn::Mul(hn::Set(d, 0.375), eps)))));
-      const V t2 = dot3(t, t);
-      const V3 t_exact = zero_unless3(hn::Gt(t2, zero), scale3(t, hn::Sqrt(hn::Div(len2, t2))));
-      const V3 rotated = select3(hn::Lt(eps2, hn::Mul(hn::Set(d, 0x1p-53), len2)), t,
-                                 select3(hn::Lt(eps2, hn::Mul(hn::Set(d, 1e-6), len2)), t_series, t_exact));
-      xi = select3(hn::Eq(len2, zero), xi, rotated);
-    }
-
-    // MindlinTangential::force and coulomb_spring_dashpot
-    const V k_t = hn::Mul(hn::Mul(hn::Set(d, 8.0), G), ca);
-    const V c_t = hn::Mul(gamma, hn::Sqrt(hn::Mul(m_eff, k_t)));
-    const V n_cap = hn::Abs(f_n);
-    xi = add3(xi, scale3(v_t, dt));
-    const V3 f_trial = sub3(scale3(xi, hn::Neg(k_t)), scale3(v_t, c_t));
-    const V f_max = hn::Mul(mu, n_cap);
-    const V f2 = dot3(f_trial, f_trial);
-    const M slip = hn::Gt(f2, hn::Mul(f_max, f_max));
-    const V3 f_slip = scale3(f_trial, hn::Div(f_max, hn::Sqrt(f2)));
-    const V3 xi_slip = zero_unless3(hn::Gt(k_t, zero), scale3(f_slip, hn::Div(hn::Set(d, -1.0), k_t)));
-    const V3 f_t = select3(slip, f_slip, f_trial);
-    xi = select3(slip, xi_slip, xi);
-
-    // CdtRolling::torque (or NoRolling: zero)
-    V3 m_r{zero, zero, zero};
-    if constexpr (Cdt) {
-      const V3 w_rel = sub3(w_i, w_j);
-      const V3 w = sub3(w_rel, scale3(n, dot3(w_rel, n)));
-      const V w2 = dot3(w, w);
-      const V iis = hn::Add(hn::GatherIndex(d, a.inv_inertia, ii), hn::GatherIndex(d, a.inv_inertia, jj));
-      const V m = hn::Mul(hn::Mul(mu_roll, hn::Abs(f_el)), r_eff);
-      const V wn = hn::Sqrt(w2);
-      const M cap = hn::Gt(hn::Mul(hn::Mul(m, iis), dt), wn);
-      const V3 m_cap = scale3(w, hn::Div(hn::Set(d, -1.0), hn::Mul(iis, dt)));
-      const V3 m_free = scale3(w, hn::Div(hn::Neg(m), wn));
-      m_r = zero_unless3(hn::Not(hn::Or(hn::Eq(w2, zero), hn::Eq(mu_roll, zero))), select3(cap, m_cap, m_free));
-    }
-
-    // Law::evaluate: totals
-    const V3 nxf = cross3(n, f_t);
-    const V3 f = add3(scale3(n, f_n), f_t);
-    const V3 t_i = add3(scale3(nxf, hn::Neg(lever_i)), m_r);
-    const V3 t_j = sub3(scale3(nxf, hn::Neg(lever_j)), m_r);
+    V3 xi_in;
+    hn::LoadInterleaved3(d, &a.xi[r].x, xi_in.x, xi_in.y, xi_in.z);
+    const V iis = Cdt ? hn::Add(hn::GatherIndex(d, a.inv_inertia, ii), hn::GatherIndex(d, a.inv_inertia, jj)) : zero;
+    const LawOut o =
+        evaluate_law<Cdt>(d, n, delta, r_eff, m_eff, lever_i, lever_j, v_rel, sub3(w_i, w_j), iis, pp, xi_in, dt);
+    const V3& f = o.f;
+    const V3& t_i = o.t_i;
+    const V3& t_j = o.t_j;
+    const V3& xi = o.xi;
 
     // Stores: touching rows get the results, the others zeros (what the scalar loop leaves).
     const V3 fo = zero_unless3(touch, f), tio = zero_unless3(touch, t_i), tjo = zero_unless3(touch, t_j);
@@ -231,11 +259,123 @@ size_t PairRows(const PairKernelRows& a, size_t begin, size_t end, real_t& max_r
   return r;
 }
 
+// Simulation::wall_forces's row loop: Wall::gap (walls/wall.hpp) for plane and cylinder walls,
+// contact::wall_geometry, then the same law. A vector with a disk or sphere wall is left to the
+// scalar row: the function returns there.
+template <bool Cdt>
+size_t WallRows(const WallKernelRows& a, size_t begin, size_t end, real_t& max_ratio) {
+  const D d;
+  const DI di;
+  const D32 d32;
+  const size_t N = hn::Lanes(d);
+  const V zero = hn::Zero(d);
+  const V half = hn::Set(d, 0.5);
+  const V dt = hn::Set(d, a.dt);
+  const V far = hn::Set(d, std::numeric_limits<real_t>::max());
+  V vmax = zero;
+  const real_t* wt = a.wall_table;
+  const real_t* pt = a.pair_table;
+  size_t r = begin;
+  for (; r + N <= end; r += N) {
+    const auto k32 = hn::LoadU(d32, a.p + r);
+    const auto w32 = hn::LoadU(d32, a.w + r);
+    const auto kk = hn::PromoteTo(di, k32);
+    const auto k3 = hn::Add(hn::Add(kk, kk), kk);
+    const auto wrow = hn::ShiftLeft<4>(hn::PromoteTo(di, w32));  // * kWallFields
+    static_assert(kWallFields == 16);
+    const V kind = hn::GatherIndex(d, wt + wf_kind, wrow);
+    const auto is_plane = hn::Eq(kind, hn::Set(d, static_cast<real_t>(walls::WallKind::plane)));
+    const auto is_cyl = hn::Eq(kind, hn::Set(d, static_cast<real_t>(walls::WallKind::cylinder)));
+    if (!hn::AllTrue(d, hn::Or(is_plane, is_cyl))) return r;
+
+    // Wall::gap
+    const V3 x = load3(d, a.x, k3);
+    const V rad = hn::GatherIndex(d, a.radius, kk);
+    const V3 pnt{hn::GatherIndex(d, wt + wf_point, wrow), hn::GatherIndex(d, wt + wf_point + 1, wrow),
+                 hn::GatherIndex(d, wt + wf_point + 2, wrow)};
+    const V3 nrm{hn::GatherIndex(d, wt + wf_normal, wrow), hn::GatherIndex(d, wt + wf_normal + 1, wrow),
+                 hn::GatherIndex(d, wt + wf_normal + 2, wrow)};
+    const V3 dx = sub3(x, pnt);
+    const V along = dot3(dx, nrm);
+    // plane: n = normal, gap = (x - point).normal - r
+    const V gap_plane = hn::Sub(along, rad);
+    // cylinder: outside its length: n = 0, gap = far; on the axis: n = 0, gap = radius - r;
+    // else n = -radial / rho, gap = radius - rho - r
+    const V cyl_r = hn::GatherIndex(d, wt + wf_radius, wrow);
+    const V cyl_len = hn::GatherIndex(d, wt + wf_length, wrow);
+    const auto outside = hn::Or(hn::Lt(along, zero), hn::Gt(along, cyl_len));
+    const V3 radial = sub3(dx, scale3(nrm, along));
+    const V rho = hn::Sqrt(dot3(radial, radial));
+    const auto on_axis = hn::Eq(rho, zero);
+    const V3 n_cyl = zero_unless3(hn::Not(hn::Or(outside, on_axis)), scale3(radial, hn::Div(hn::Set(d, -1.0), rho)));
+    const V gap_cyl =
+        hn::IfThenElse(outside, far, hn::IfThenElse(on_axis, hn::Sub(cyl_r, rad), hn::Sub(hn::Sub(cyl_r, rho), rad)));
+    const V3 n = select3(is_plane, nrm, n_cyl);
+    const V gap = hn::IfThenElse(is_plane, gap_plane, gap_cyl);
+    const M touch = hn::Not(hn::Or(hn::Ge(gap, zero), hn::Eq(dot3(n, n), zero)));
+    if (hn::AllFalse(d, touch)) {
+      for (size_t k = 0; k < N; ++k) {  // as the scalar loop (x_c is left as it was)
+        if (!a.touching[r + k]) continue;
+        a.touching[r + k] = 0;
+        a.xi[r + k] = {};
+        a.f[r + k] = {};
+        a.t[r + k] = {};
+        a.overlap[r + k] = 0;
+      }
+      continue;
+    }
+
+    // contact::wall_geometry
+    const V delta = hn::Neg(gap);
+    const V m_i = hn::GatherIndex(d, a.mass, kk);
+    const V lever_i = hn::Sub(rad, hn::Mul(half, delta));
+    const V3 w_i = load3(d, a.omega, k3);
+    const V3 v_w{hn::GatherIndex(d, wt + wf_velocity, wrow), hn::GatherIndex(d, wt + wf_velocity + 1, wrow),
+                 hn::GatherIndex(d, wt + wf_velocity + 2, wrow)};
+    const V3 v_rel = sub3(sub3(load3(d, a.v, k3), v_w), cross3(scale3(w_i, lever_i), n));
+    const V iis = Cdt ? hn::GatherIndex(d, a.inv_inertia, kk) : zero;
+
+    // the wall pair's parameters: wall_pairs_[w * n_materials + material]
+    const auto mk = hn::GatherIndex(d32, a.material, k32);
+    const auto pidx32 = hn::Add(hn::Mul(w32, hn::Set(d32, a.n_materials)), mk);
+    const auto pidx = hn::ShiftLeft<3>(hn::PromoteTo(di, pidx32));
+    const Params pp{hn::GatherIndex(d, pt + pf_E, pidx),       hn::GatherIndex(d, pt + pf_G, pidx),
+                    hn::GatherIndex(d, pt + pf_gamma, pidx),   hn::GatherIndex(d, pt + pf_mu, pidx),
+                    hn::GatherIndex(d, pt + pf_mu_roll, pidx), hn::GatherIndex(d, pt + pf_limit, pidx)};
+    V3 xi_in;
+    hn::LoadInterleaved3(d, &a.xi[r].x, xi_in.x, xi_in.y, xi_in.z);
+    const LawOut o = evaluate_law<Cdt>(d, n, delta, rad, m_i, lever_i, zero, v_rel, w_i, iis, pp, xi_in, dt);
+
+    const V3 fo = zero_unless3(touch, o.f), to = zero_unless3(touch, o.t_i), xo = zero_unless3(touch, o.xi);
+    hn::StoreInterleaved3(fo.x, fo.y, fo.z, d, &a.f[r].x);
+    hn::StoreInterleaved3(to.x, to.y, to.z, d, &a.t[r].x);
+    hn::StoreInterleaved3(xo.x, xo.y, xo.z, d, &a.xi[r].x);
+    V3 xc_old;
+    hn::LoadInterleaved3(d, &a.x_c[r].x, xc_old.x, xc_old.y, xc_old.z);
+    const V3 xc = select3(touch, sub3(x, scale3(n, lever_i)), xc_old);  // x - lever_i n
+    hn::StoreInterleaved3(xc.x, xc.y, xc.z, d, &a.x_c[r].x);
+    hn::StoreU(hn::IfThenElseZero(touch, delta), d, a.overlap + r);
+    uint8_t bits[8] = {};
+    hn::StoreMaskBits(d, touch, bits);
+    for (size_t k = 0; k < N; ++k) a.touching[r + k] = static_cast<uint8_t>((bits[k / 8] >> (k % 8)) & 1);
+    const V ratio = hn::Div(delta, rad);  // r_min = R_i for a wall
+    vmax = hn::Max(vmax, hn::IfThenElseZero(hn::AndNot(hn::IsNaN(ratio), touch), ratio));
+  }
+  max_ratio = std::max(max_ratio, hn::GetLane(hn::MaxOfLanes(d, vmax)));
+  return r;
+}
+
 size_t PairRowsCdt(const PairKernelRows& a, size_t begin, size_t end, real_t* max_ratio) {
   return PairRows<true>(a, begin, end, *max_ratio);
 }
 size_t PairRowsNoRolling(const PairKernelRows& a, size_t begin, size_t end, real_t* max_ratio) {
   return PairRows<false>(a, begin, end, *max_ratio);
+}
+size_t WallRowsCdt(const WallKernelRows& a, size_t begin, size_t end, real_t* max_ratio) {
+  return WallRows<true>(a, begin, end, *max_ratio);
+}
+size_t WallRowsNoRolling(const WallKernelRows& a, size_t begin, size_t end, real_t* max_ratio) {
+  return WallRows<false>(a, begin, end, *max_ratio);
 }
 const char* TargetNameHere() { return hwy::TargetName(HWY_TARGET); }
 
@@ -249,6 +389,36 @@ namespace granum::sim {
 HWY_EXPORT(PairRowsCdt);
 HWY_EXPORT(PairRowsNoRolling);
 HWY_EXPORT(TargetNameHere);
+HWY_EXPORT(WallRowsCdt);
+HWY_EXPORT(WallRowsNoRolling);
+
+void fill_simd_wall_table(const std::vector<walls::Wall>& walls, std::vector<real_t>& t) {
+  t.assign(walls.size() * kWallFields, 0.0);  // no allocation once the size is reached
+  for (std::size_t k = 0; k < walls.size(); ++k) {
+    real_t* row = t.data() + k * kWallFields;
+    const walls::Wall& w = walls[k];
+    row[wf_kind] = static_cast<real_t>(w.kind);
+    for (int c = 0; c < 3; ++c) {
+      row[wf_point + c] = w.point[c];
+      row[wf_normal + c] = w.normal[c];
+      row[wf_velocity + c] = w.velocity[c];
+    }
+    row[wf_radius] = w.radius;
+    row[wf_length] = w.length;
+  }
+}
+
+std::size_t wall_kernel_simd(SimdPairLaw law, const WallKernelRows& rows, std::size_t begin, std::size_t end,
+                             real_t& max_ratio) {
+  switch (law) {
+    case SimdPairLaw::hertz_mindlin_cdt:
+      return HWY_DYNAMIC_DISPATCH(WallRowsCdt)(rows, begin, end, &max_ratio);
+    case SimdPairLaw::hertz_mindlin_no_rolling:
+      return HWY_DYNAMIC_DISPATCH(WallRowsNoRolling)(rows, begin, end, &max_ratio);
+    default:
+      return begin;
+  }
+}
 
 std::vector<real_t> simd_pair_table(const std::vector<state::PairParams>& pairs) {
   std::vector<real_t> t(pairs.size() * kPairFields, 0.0);

@@ -21,6 +21,7 @@
 #include "granum/contact/geometry.hpp"
 #include "granum/core/domain.hpp"
 #include "granum/state/material.hpp"
+#include "granum/walls/wall.hpp"
 
 namespace granum::sim {
 
@@ -59,6 +60,41 @@ struct PairKernelRows {
 // vector remain: the caller evaluates them with the scalar row). max_ratio is raised to the
 // largest delta / min(R_i, R_j) of the touching rows done.
 std::size_t pair_kernel_simd(SimdPairLaw law, const PairKernelRows& rows, std::size_t begin, std::size_t end,
+                             real_t& max_ratio);
+
+// The wall rows (Simulation::wall_forces) for plane and cylinder walls; a vector of rows with a
+// disk or sphere wall is left to the scalar row. wall_table: fill_simd_wall_table(), refreshed
+// each step (the wall velocities change); pair_table: simd_pair_table(wall_pairs_).
+inline constexpr int kWallFields = 16;
+enum WallField { wf_kind = 0, wf_point = 1, wf_normal = 4, wf_radius = 7, wf_length = 8, wf_velocity = 9 };
+void fill_simd_wall_table(const std::vector<walls::Wall>& walls, std::vector<real_t>& table);
+
+struct WallKernelRows {
+  const index_t* p = nullptr;  // grain slot
+  const int* w = nullptr;      // wall index
+  const Vec3* x = nullptr;
+  const Vec3* v = nullptr;
+  const Vec3* omega = nullptr;
+  const real_t* radius = nullptr;
+  const real_t* mass = nullptr;
+  const real_t* inv_inertia = nullptr;
+  const int* material = nullptr;
+  int n_materials = 1;
+  const real_t* wall_table = nullptr;
+  const real_t* pair_table = nullptr;  // per wall x material
+  Vec3* xi = nullptr;
+  Vec3* f = nullptr;
+  Vec3* t = nullptr;
+  Vec3* x_c = nullptr;
+  real_t* overlap = nullptr;
+  std::uint8_t* touching = nullptr;
+  real_t dt = 0;
+};
+
+// Rows [begin, end) in whole vectors; returns the first row it left: fewer than a vector remain,
+// or that vector has a disk or sphere wall (the caller evaluates some rows with the scalar row and
+// calls again).
+std::size_t wall_kernel_simd(SimdPairLaw law, const WallKernelRows& rows, std::size_t begin, std::size_t end,
                              real_t& max_ratio);
 
 // The instruction set the kernel dispatches to on this CPU (e.g. "AVX3", "AVX2"), or "off".

@@ -69,6 +69,7 @@ void Simulation::prepare() {
     for (int m = 0; m < nm; ++m)
       wall_pairs_[w * static_cast<std::size_t>(nm) + static_cast<std::size_t>(m)] =
           pairs_[static_cast<std::size_t>(walls_[w].material * nm + m)];
+  wall_pair_table_simd_ = simd_pair_table(wall_pairs_);
   r_min_ = std::numeric_limits<real_t>::max();
   for (std::size_t k = 0; k < p_.n_owned(); ++k) r_min_ = std::min(r_min_, p_.radius[k]);
   if (p_.n_owned() == 0) r_min_ = 0;

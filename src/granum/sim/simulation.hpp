@@ -177,6 +177,8 @@ class Simulation {
   std::vector<state::PairParams> pairs_;       // materials x materials
   std::vector<state::PairParams> wall_pairs_;  // per wall x materials
   std::vector<real_t> pair_table_simd_;        // pairs_ as the vector kernel reads them
+  std::vector<real_t> wall_pair_table_simd_;   // wall_pairs_ likewise
+  std::vector<real_t> wall_table_simd_;        // the walls' shapes and velocities, each step
   int uniform_material_ = -1;                  // the grains' one material at the last rebuild, or -1
   neighbor::CellList cells_;
   PairContacts pc_;
