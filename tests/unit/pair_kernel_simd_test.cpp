@@ -84,7 +84,7 @@ Rows random_rows(std::size_t m, std::uint64_t seed, bool uniform) {
     s.rm.push_back(contact::effective_radius_mass(ri, rj, s.mass[2 * r], s.mass[2 * r + 1]));
     // history: zero, in the tangent plane, slightly or far out of it; small (stick) or large (slip)
     Vec3 h{};
-    const int hk = static_cast<int>((r / 8) % 5);
+    const int hk = static_cast<int>((r / 3) % 5);  // mixed within a vector of any width
     if (hk > 0) {
       Vec3 t = cross(dir, Vec3{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)});
       const real_t tilt = hk == 1 ? 0 : (hk == 2 ? 1e-10 : (hk == 3 ? 9e-4 : 0.5));

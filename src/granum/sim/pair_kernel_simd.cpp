@@ -90,14 +90,21 @@ HWY_INLINE LawOut evaluate_law(const D d, const V3 n, const V delta, const V r_e
     const V xn = dot3(xi, n);
     const V3 t = sub3(xi, scale3(n, xn));
     const V eps2 = hn::Mul(xn, xn);
-    const V eps = hn::Div(eps2, len2);
-    const V3 t_series =
-        scale3(t, hn::Add(hn::Set(d, 1.0), hn::Mul(eps, hn::Add(half, hn::Mul(hn::Set(d, 0.375), eps)))));
-    const V t2 = dot3(t, t);
-    const V3 t_exact = zero_unless3(hn::Gt(t2, zero), scale3(t, hn::Sqrt(hn::Div(len2, t2))));
-    const V3 rotated = select3(hn::Lt(eps2, hn::Mul(hn::Set(d, 0x1p-53), len2)), t,
-                               select3(hn::Lt(eps2, hn::Mul(hn::Set(d, 1e-6), len2)), t_series, t_exact));
-    xi = select3(hn::Eq(len2, zero), xi, rotated);
+    const auto tiny = hn::Lt(eps2, hn::Mul(hn::Set(d, 0x1p-53), len2));
+    const auto none = hn::Eq(len2, zero);
+    // The usual case in a packing: every lane has no history or a normal that turned by less than
+    // 2^-53; the other branches' divisions and square root are skipped (they are not selected).
+    if (hn::AllTrue(d, hn::Or(none, tiny))) {
+      xi = select3(none, xi, t);
+    } else {
+      const V eps = hn::Div(eps2, len2);
+      const V3 t_series =
+          scale3(t, hn::Add(hn::Set(d, 1.0), hn::Mul(eps, hn::Add(half, hn::Mul(hn::Set(d, 0.375), eps)))));
+      const V t2 = dot3(t, t);
+      const V3 t_exact = zero_unless3(hn::Gt(t2, zero), scale3(t, hn::Sqrt(hn::Div(len2, t2))));
+      const V3 rotated = select3(tiny, t, select3(hn::Lt(eps2, hn::Mul(hn::Set(d, 1e-6), len2)), t_series, t_exact));
+      xi = select3(none, xi, rotated);
+    }
   }
 
   // MindlinTangential::force and coulomb_spring_dashpot
@@ -109,10 +116,13 @@ HWY_INLINE LawOut evaluate_law(const D d, const V3 n, const V delta, const V r_e
   const V f_max = hn::Mul(mu, n_cap);
   const V f2 = dot3(f_trial, f_trial);
   const M slip = hn::Gt(f2, hn::Mul(f_max, f_max));
-  const V3 f_slip = scale3(f_trial, hn::Div(f_max, hn::Sqrt(f2)));
-  const V3 xi_slip = zero_unless3(hn::Gt(k_t, zero), scale3(f_slip, hn::Div(hn::Set(d, -1.0), k_t)));
-  const V3 f_t = select3(slip, f_slip, f_trial);
-  xi = select3(slip, xi_slip, xi);
+  V3 f_t = f_trial;
+  if (!hn::AllFalse(d, slip)) {  // else every lane sticks: the slip branch is not selected
+    const V3 f_slip = scale3(f_trial, hn::Div(f_max, hn::Sqrt(f2)));
+    const V3 xi_slip = zero_unless3(hn::Gt(k_t, zero), scale3(f_slip, hn::Div(hn::Set(d, -1.0), k_t)));
+    f_t = select3(slip, f_slip, f_trial);
+    xi = select3(slip, xi_slip, xi);
+  }
 
   // CdtRolling::torque (or NoRolling: zero)
   V3 m_r{zero, zero, zero};
