@@ -1,5 +1,5 @@
-// The vectorised pair kernel (pair_kernel_simd.hpp): Hertz + Mindlin + cdt or no rolling, one
-// SIMD vector of rows at a time. Highway compiles this file once per instruction set
+// The vectorised contact kernels (pair_kernel_simd.hpp): Hertz + Mindlin + cdt or no rolling, one
+// SIMD vector of pair or wall rows at a time. Highway compiles this file once per instruction set
 // (foreach_target.h) and dispatches at run time. Each block below names the scalar function it
 // mirrors; keep the operations and their order identical to it, or the results stop being bitwise
 // equal (tests/unit/pair_kernel_simd_test.cpp checks every width against the scalar row).

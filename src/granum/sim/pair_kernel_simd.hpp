@@ -1,14 +1,14 @@
-// The vectorised pair kernel: the rows of sim/contact_forces.cpp evaluated a SIMD vector at a
-// time (Highway, run-time dispatch: the widest instruction set the CPU has, e.g. AVX-512, AVX2,
-// SSE4, or one lane without Highway).
+// The vectorised contact kernels: the pair rows and the plane and cylinder wall rows of
+// sim/contact_forces.cpp evaluated a SIMD vector at a time (Highway, run-time dispatch: the widest
+// instruction set the CPU has, e.g. AVX-512, AVX2, SSE4).
 //
 // Each lane performs the operations of the scalar row, the same ones in the same order
 // (contact/contact_law.hpp, geometry.hpp, normal/hertz.hpp, tangential/mindlin.hpp,
 // rolling/cdt.hpp), with -ffp-contract=off: IEEE addition, multiplication, division and square
 // root round the same in a vector lane as in a scalar register, so every width gives the scalar
-// result bit for bit. The scalar branches become masks: both sides are computed, the row's
-// side is selected. Rows that do not touch get exactly what the scalar loop leaves in them
-// (zero force, torques, overlap and history).
+// result bit for bit. The scalar branches become masks: both sides are computed and the row's
+// side is selected, except that a side no lane of the vector takes is skipped. Rows that do not
+// touch get exactly what the scalar loop leaves in them (zero force, torques, overlap and history).
 //
 // Laws with a vector kernel: hertz normal, any damping (it only sets gamma), mindlin tangential,
 // cdt or no rolling: the `hertz_mindlin` preset and its variants. Other laws run the scalar loop.
