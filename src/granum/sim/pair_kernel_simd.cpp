@@ -30,9 +30,24 @@ struct V3 {
   V x, y, z;
 };
 
-HWY_INLINE V3 load3(const D d, const Vec3* base, hn::Vec<DI> idx3) {
-  const real_t* p = &base->x;
-  return {hn::GatherIndex(d, p, idx3), hn::GatherIndex(d, p + 1, idx3), hn::GatherIndex(d, p + 2, idx3)};
+// Three doubles at p[idx], p[idx + 1], p[idx + 2] per lane.
+HWY_INLINE V3 gather3(const D d, const real_t* p, hn::Vec<DI> idx) {
+  return {hn::GatherIndex(d, p, idx), hn::GatherIndex(d, p + 1, idx), hn::GatherIndex(d, p + 2, idx)};
+}
+// base[slot] for Vec3 rows, idx3 = 3 slot.
+HWY_INLINE V3 load3(const D d, const Vec3* base, hn::Vec<DI> idx3) { return gather3(d, &base->x, idx3); }
+// Rows r .. r + N - 1 of a Vec3 array, and back.
+HWY_INLINE V3 load_rows3(const D d, const Vec3* rows) {
+  V3 v;
+  hn::LoadInterleaved3(d, &rows->x, v.x, v.y, v.z);
+  return v;
+}
+HWY_INLINE void store_rows3(const D d, const V3 v, Vec3* rows) { hn::StoreInterleaved3(v.x, v.y, v.z, d, &rows->x); }
+// The rows' touching flags, one byte a row.
+HWY_INLINE void store_touching(const D d, hn::Mask<D> touch, uint8_t* flags) {
+  uint8_t bits[8] = {};
+  hn::StoreMaskBits(d, touch, bits);
+  for (size_t k = 0; k < hn::Lanes(d); ++k) flags[k] = static_cast<uint8_t>((bits[k / 8] >> (k % 8)) & 1);
 }
 HWY_INLINE V3 sub3(V3 a, V3 b) { return {hn::Sub(a.x, b.x), hn::Sub(a.y, b.y), hn::Sub(a.z, b.z)}; }
 HWY_INLINE V3 add3(V3 a, V3 b) { return {hn::Add(a.x, b.x), hn::Add(a.y, b.y), hn::Add(a.z, b.z)}; }
@@ -237,8 +252,7 @@ size_t PairRows(const PairKernelRows& a, size_t begin, size_t end, real_t& max_r
       limit = hn::GatherIndex(d, pt + pf_limit, pidx);
     }
 
-    V3 xi_in;
-    hn::LoadInterleaved3(d, &a.xi[r].x, xi_in.x, xi_in.y, xi_in.z);
+    const V3 xi_in = load_rows3(d, a.xi + r);
     const V iis = Cdt ? hn::Add(hn::GatherIndex(d, a.inv_inertia, ii), hn::GatherIndex(d, a.inv_inertia, jj)) : zero;
     const LawOut o =
         evaluate_law<Cdt>(d, n, delta, r_eff, m_eff, lever_i, lever_j, v_rel, sub3(w_i, w_j), iis, pp, xi_in, dt);
@@ -250,14 +264,12 @@ size_t PairRows(const PairKernelRows& a, size_t begin, size_t end, real_t& max_r
     // Stores: touching rows get the results, the others zeros (what the scalar loop leaves).
     const V3 fo = zero_unless3(touch, f), tio = zero_unless3(touch, t_i), tjo = zero_unless3(touch, t_j);
     const V3 xo = zero_unless3(touch, xi);
-    hn::StoreInterleaved3(fo.x, fo.y, fo.z, d, &a.f[r].x);
-    hn::StoreInterleaved3(tio.x, tio.y, tio.z, d, &a.t_i[r].x);
-    hn::StoreInterleaved3(tjo.x, tjo.y, tjo.z, d, &a.t_j[r].x);
-    hn::StoreInterleaved3(xo.x, xo.y, xo.z, d, &a.xi[r].x);
+    store_rows3(d, fo, a.f + r);
+    store_rows3(d, tio, a.t_i + r);
+    store_rows3(d, tjo, a.t_j + r);
+    store_rows3(d, xo, a.xi + r);
     hn::StoreU(hn::IfThenElseZero(touch, delta), d, a.overlap + r);
-    uint8_t bits[8] = {};
-    hn::StoreMaskBits(d, touch, bits);
-    for (size_t k = 0; k < N; ++k) a.touching[r + k] = static_cast<uint8_t>((bits[k / 8] >> (k % 8)) & 1);
+    store_touching(d, touch, a.touching + r);
 
     // raise_overlap_ratio (contact_forces.cpp): the maximum of delta / min(R_i, R_j) over the
     // touching rows; a NaN ratio leaves it unchanged there too.
@@ -301,10 +313,8 @@ size_t WallRows(const WallKernelRows& a, size_t begin, size_t end, real_t& max_r
     // Wall::gap
     const V3 x = load3(d, a.x, k3);
     const V rad = hn::GatherIndex(d, a.radius, kk);
-    const V3 pnt{hn::GatherIndex(d, wt + wf_point, wrow), hn::GatherIndex(d, wt + wf_point + 1, wrow),
-                 hn::GatherIndex(d, wt + wf_point + 2, wrow)};
-    const V3 nrm{hn::GatherIndex(d, wt + wf_normal, wrow), hn::GatherIndex(d, wt + wf_normal + 1, wrow),
-                 hn::GatherIndex(d, wt + wf_normal + 2, wrow)};
+    const V3 pnt = gather3(d, wt + wf_point, wrow);
+    const V3 nrm = gather3(d, wt + wf_normal, wrow);
     const V3 dx = sub3(x, pnt);
     const V along = dot3(dx, nrm);
     // plane: n = normal, gap = (x - point).normal - r
@@ -340,8 +350,7 @@ size_t WallRows(const WallKernelRows& a, size_t begin, size_t end, real_t& max_r
     const V m_i = hn::GatherIndex(d, a.mass, kk);
     const V lever_i = hn::Sub(rad, hn::Mul(half, delta));
     const V3 w_i = load3(d, a.omega, k3);
-    const V3 v_w{hn::GatherIndex(d, wt + wf_velocity, wrow), hn::GatherIndex(d, wt + wf_velocity + 1, wrow),
-                 hn::GatherIndex(d, wt + wf_velocity + 2, wrow)};
+    const V3 v_w = gather3(d, wt + wf_velocity, wrow);
     const V3 v_rel = sub3(sub3(load3(d, a.v, k3), v_w), cross3(scale3(w_i, lever_i), n));
     const V iis = Cdt ? hn::GatherIndex(d, a.inv_inertia, kk) : zero;
 
@@ -352,22 +361,16 @@ size_t WallRows(const WallKernelRows& a, size_t begin, size_t end, real_t& max_r
     const Params pp{hn::GatherIndex(d, pt + pf_E, pidx),       hn::GatherIndex(d, pt + pf_G, pidx),
                     hn::GatherIndex(d, pt + pf_gamma, pidx),   hn::GatherIndex(d, pt + pf_mu, pidx),
                     hn::GatherIndex(d, pt + pf_mu_roll, pidx), hn::GatherIndex(d, pt + pf_limit, pidx)};
-    V3 xi_in;
-    hn::LoadInterleaved3(d, &a.xi[r].x, xi_in.x, xi_in.y, xi_in.z);
+    const V3 xi_in = load_rows3(d, a.xi + r);
     const LawOut o = evaluate_law<Cdt>(d, n, delta, rad, m_i, lever_i, zero, v_rel, w_i, iis, pp, xi_in, dt);
 
     const V3 fo = zero_unless3(touch, o.f), to = zero_unless3(touch, o.t_i), xo = zero_unless3(touch, o.xi);
-    hn::StoreInterleaved3(fo.x, fo.y, fo.z, d, &a.f[r].x);
-    hn::StoreInterleaved3(to.x, to.y, to.z, d, &a.t[r].x);
-    hn::StoreInterleaved3(xo.x, xo.y, xo.z, d, &a.xi[r].x);
-    V3 xc_old;
-    hn::LoadInterleaved3(d, &a.x_c[r].x, xc_old.x, xc_old.y, xc_old.z);
-    const V3 xc = select3(touch, sub3(x, scale3(n, lever_i)), xc_old);  // x - lever_i n
-    hn::StoreInterleaved3(xc.x, xc.y, xc.z, d, &a.x_c[r].x);
+    store_rows3(d, fo, a.f + r);
+    store_rows3(d, to, a.t + r);
+    store_rows3(d, xo, a.xi + r);
+    store_rows3(d, select3(touch, sub3(x, scale3(n, lever_i)), load_rows3(d, a.x_c + r)), a.x_c + r);  // x - lever_i n
     hn::StoreU(hn::IfThenElseZero(touch, delta), d, a.overlap + r);
-    uint8_t bits[8] = {};
-    hn::StoreMaskBits(d, touch, bits);
-    for (size_t k = 0; k < N; ++k) a.touching[r + k] = static_cast<uint8_t>((bits[k / 8] >> (k % 8)) & 1);
+    store_touching(d, touch, a.touching + r);
     const V ratio = hn::Div(delta, rad);  // r_min = R_i for a wall
     vmax = hn::Max(vmax, hn::IfThenElseZero(hn::AndNot(hn::IsNaN(ratio), touch), ratio));
   }

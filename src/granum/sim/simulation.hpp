@@ -30,8 +30,9 @@ struct SimulationConfig {
   // a loaded machine), more than the work of a few thousand grains. Tests of thread-count
   // independence set 0.
   std::size_t parallel_min = 4096;
-  // The vectorised pair kernel where the law has one (sim/pair_kernel_simd.hpp); bitwise the
-  // same results as the scalar loop, which tests compare it with.
+  // The vector kernels: pair and wall rows where the law has one (sim/pair_kernel_simd.hpp) and
+  // the first half step (drift_kernel_simd.hpp); bitwise the results of the scalar loops, which
+  // tests compare them with (false runs the scalar loops, as GRANUM_SIMD=off does).
   bool simd = true;
 };
 
