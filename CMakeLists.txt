@@ -38,6 +38,7 @@ if(GRANUM_WERROR)
 endif()
 
 add_library(granum_core
+  src/granum/core/team.cpp
   src/granum/state/particle_store.cpp
   src/granum/state/material.cpp
   src/granum/contact/contact_law.cpp

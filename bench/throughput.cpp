@@ -1,5 +1,5 @@
 // Whole-step throughput: particle-timesteps per second and peak memory on the peers' lattice case.
-// Usage: bench_throughput 10k|100k [threads]   (1,000 warm-up steps, then 4,000 timed steps)
+// Usage: bench_throughput 500|10k|100k [threads]   (1,000 warm-up steps, then 4,000 timed steps)
 #include <omp.h>
 #include <sys/resource.h>
 
@@ -28,19 +28,24 @@ int main(int argc, char** argv) {
     nx = 50;
     ny = 50;
     nz = 40;
+  } else if (size == "500") {  // the demo's size: what a second thread gains on a small case
+    nx = 10;
+    ny = 10;
+    nz = 5;
   }
   const long base_kb = rss_kb("VmRSS:");
   granum::sim::Simulation s = granum::bench::lattice_case(nx, ny, nz);
   const auto n = static_cast<double>(s.particles().size());
   s.run(1000);
   const auto t0 = std::chrono::steady_clock::now();
-  s.run(4000);
+  s.run(size == "500" ? 40000 : 4000);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const long peak_kb = rss_kb("VmHWM:");
   std::printf(
       "case %s  N %.0f  threads %d  timed steps 4000  loop %.3f s  particle-steps/s %.3e  "
       "contacts/particle %.2f  rebuilds %lld  peak RSS %.1f MB  (%.0f B/particle above start)\n",
-      size.c_str(), n, threads, secs, n * 4000 / secs, 2.0 * static_cast<double>(s.contact_count()) / n,
-      static_cast<long long>(s.diagnostics().rebuilds), peak_kb / 1024.0, (peak_kb - base_kb) * 1024.0 / n);
+      size.c_str(), n, threads, secs, n * (size == "500" ? 40000 : 4000) / secs,
+      2.0 * static_cast<double>(s.contact_count()) / n, static_cast<long long>(s.diagnostics().rebuilds),
+      peak_kb / 1024.0, (peak_kb - base_kb) * 1024.0 / n);
   return 0;
 }

@@ -134,47 +134,52 @@ void CellList::build(const state::ParticleStore& p, const Domain& d, real_t skin
       out.i.resize(static_cast<std::size_t>(offset_[n]));
       out.j.resize(static_cast<std::size_t>(offset_[n]));
     }
-#pragma omp parallel for schedule(dynamic, 256) if (n >= parallel_min_)
-    for (std::size_t ii = 0; ii < n; ++ii) {
-      const Vec3 xi = p.x[ii];
-      const real_t ri = p.radius[ii];
-      const ident_t idi = p.id[ii];
-      const int c = cell_of_particle_[ii];
-      const int cx = c % nc_[0], cy = (c / nc_[0]) % nc_[1], cz = c / (nc_[0] * nc_[1]);
-      int ox[3], oy[3], oz[3];
-      const int mx = offsets(0, cx, ox), my = offsets(1, cy, oy), mz = offsets(2, cz, oz);
-      int cnt = 0;
-      std::int64_t at = pass ? offset_[ii] : 0;
-      for (int az = 0; az < mz; ++az)
-        for (int ay = 0; ay < my; ++ay)
-          for (int ax = 0; ax < mx; ++ax) {
-            const int cc = (oz[az] * nc_[1] + oy[ay]) * nc_[0] + ox[ax];
-            for (int s = cell_start_[static_cast<std::size_t>(cc)]; s < cell_start_[static_cast<std::size_t>(cc) + 1];
-                 ++s) {
-              const int jj = cell_items_[static_cast<std::size_t>(s)];
-              if (p.id[static_cast<std::size_t>(jj)] <= idi) continue;
-              const Vec3 dx = d.separation(xi, p.x[static_cast<std::size_t>(jj)]);
-              const real_t cut = ri + p.radius[static_cast<std::size_t>(jj)] + skin;
-              if (norm2(dx) < cut * cut) {
-                if (pass) {
-                  out.i[static_cast<std::size_t>(at)] = static_cast<index_t>(ii);
-                  out.j[static_cast<std::size_t>(at)] = jj;
-                  ++at;
-                } else {
-                  ++cnt;
+    auto grains = [&](int, std::size_t lo, std::size_t hi) {
+      for (std::size_t ii = lo; ii < hi; ++ii) {
+        const Vec3 xi = p.x[ii];
+        const real_t ri = p.radius[ii];
+        const ident_t idi = p.id[ii];
+        const int c = cell_of_particle_[ii];
+        const int cx = c % nc_[0], cy = (c / nc_[0]) % nc_[1], cz = c / (nc_[0] * nc_[1]);
+        int ox[3], oy[3], oz[3];
+        const int mx = offsets(0, cx, ox), my = offsets(1, cy, oy), mz = offsets(2, cz, oz);
+        int cnt = 0;
+        std::int64_t at = pass ? offset_[ii] : 0;
+        for (int az = 0; az < mz; ++az)
+          for (int ay = 0; ay < my; ++ay)
+            for (int ax = 0; ax < mx; ++ax) {
+              const int cc = (oz[az] * nc_[1] + oy[ay]) * nc_[0] + ox[ax];
+              for (int s = cell_start_[static_cast<std::size_t>(cc)]; s < cell_start_[static_cast<std::size_t>(cc) + 1];
+                   ++s) {
+                const int jj = cell_items_[static_cast<std::size_t>(s)];
+                if (p.id[static_cast<std::size_t>(jj)] <= idi) continue;
+                const Vec3 dx = d.separation(xi, p.x[static_cast<std::size_t>(jj)]);
+                const real_t cut = ri + p.radius[static_cast<std::size_t>(jj)] + skin;
+                if (norm2(dx) < cut * cut) {
+                  if (pass) {
+                    out.i[static_cast<std::size_t>(at)] = static_cast<index_t>(ii);
+                    out.j[static_cast<std::size_t>(at)] = jj;
+                    ++at;
+                  } else {
+                    ++cnt;
+                  }
                 }
               }
             }
-          }
-      if (!pass) {
-        count_[ii] = cnt;
-      } else {
-        auto b = out.j.begin() + offset_[ii], e = out.j.begin() + offset_[ii + 1];
-        std::sort(b, e, [&](index_t a, index_t bb) {
-          return p.id[static_cast<std::size_t>(a)] < p.id[static_cast<std::size_t>(bb)];
-        });
+        if (!pass) {
+          count_[ii] = cnt;
+        } else {
+          auto b = out.j.begin() + offset_[ii], e = out.j.begin() + offset_[ii + 1];
+          std::sort(b, e, [&](index_t a, index_t bb) {
+            return p.id[static_cast<std::size_t>(a)] < p.id[static_cast<std::size_t>(bb)];
+          });
+        }
       }
-    }
+    };
+    if (team_)
+      team_->for_shares(n, parallel_min_, grains);
+    else
+      grains(0, 0, n);
   }
   // Scratch of this build only: freed, so that it does not sit beside the contact rows (16 bytes
   // a grain; the next build allocates it again).

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "granum/core/domain.hpp"
+#include "granum/core/team.hpp"
 #include "granum/state/particle_store.hpp"
 
 namespace granum::neighbor {
@@ -33,12 +34,14 @@ class CellList {
 
   int cells() const { return static_cast<int>(cell_start_.size()) - 1; }
   void set_parallel_min(std::size_t n) { parallel_min_ = n; }  // see SimulationConfig::parallel_min
+  void set_team(Team* t) { team_ = t; }                        // the threads of build(); none: the caller's alone
 
  private:
   void bin(const state::ParticleStore& p, const Domain& d, real_t skin);
   int cell_of(const Vec3& x) const;
 
   std::size_t parallel_min_ = 4096;
+  Team* team_ = nullptr;
   Vec3 origin_{};
   real_t edge_[3] = {1, 1, 1};
   int nc_[3] = {1, 1, 1};

@@ -24,6 +24,7 @@ std::int64_t Simulation::create_bonds(const BondParams& params, real_t gap_toler
   const real_t range = std::max(gap_tolerance, real_t{1e-12} * std::max(r_min_, real_t{1e-30}));
   neighbor::CellList cl;
   cl.set_parallel_min(cfg_.parallel_min);
+  cl.set_team(team_.get());
   neighbor::PairList cand;
   cl.build(p_, cfg_.domain, range, cand);
 
@@ -134,36 +135,37 @@ void Simulation::bond_forces(bool increment) {
   const real_t dt = increment ? cfg_.dt : 0;
   const Domain dom = cfg_.domain;
   const std::int64_t step_no = step_ + 1;  // the step this evaluation completes
-#pragma omp parallel for schedule(static) if (m >= cfg_.parallel_min)
-  for (std::size_t r = 0; r < m; ++r) {
-    if (!bonds_.intact[r]) continue;
-    const auto i = static_cast<std::size_t>(bonds_.i[r]), j = static_cast<std::size_t>(bonds_.j[r]);
-    const Vec3 d = dom.separation(p_.x[j], p_.x[i]);  // x_i - x_j
-    const real_t dist = norm(d);
-    if (dist == 0) continue;  // coincident centres: no normal; keep the loads as they are
-    const bb::BondKinematics k =
-        bb::bond_kinematics(d, dist, p_.radius[i], p_.radius[j], p_.v[i], p_.v[j], p_.omega[i], p_.omega[j], dt);
-    const bb::Section sec = bb::section_of(bonds_.rb[r]);
-    bb::BondLoad& ld = bonds_.load[r];
-    bb::update(ld, k, sec, bonds_.kn[r], bonds_.ks[r], dt);
-    if (increment) {
-      const bb::BreakMode mode = bb::breakage(bb::stress(ld, sec), bonds_.sigma_c[r], bonds_.tau_c[r],
-                                              static_cast<bb::Criterion>(bonds_.criterion[r]));
-      if (mode != bb::BreakMode::none) {
-        // Gone for good (P&C): from this step on the pair interacts by contact only. The loads at
-        // the break stay in the row for output.
-        bonds_.intact[r] = 0;
-        bonds_.mode[r] = static_cast<std::uint8_t>(mode);
-        bonds_.break_step[r] = step_no;
-        bonds_.f[r] = bonds_.t_i[r] = bonds_.t_j[r] = {};
-        continue;
+  team_->for_shares(m, loop_min(), [&](int, std::size_t lo, std::size_t hi) {
+    for (std::size_t r = lo; r < hi; ++r) {
+      if (!bonds_.intact[r]) continue;
+      const auto i = static_cast<std::size_t>(bonds_.i[r]), j = static_cast<std::size_t>(bonds_.j[r]);
+      const Vec3 d = dom.separation(p_.x[j], p_.x[i]);  // x_i - x_j
+      const real_t dist = norm(d);
+      if (dist == 0) continue;  // coincident centres: no normal; keep the loads as they are
+      const bb::BondKinematics k =
+          bb::bond_kinematics(d, dist, p_.radius[i], p_.radius[j], p_.v[i], p_.v[j], p_.omega[i], p_.omega[j], dt);
+      const bb::Section sec = bb::section_of(bonds_.rb[r]);
+      bb::BondLoad& ld = bonds_.load[r];
+      bb::update(ld, k, sec, bonds_.kn[r], bonds_.ks[r], dt);
+      if (increment) {
+        const bb::BreakMode mode = bb::breakage(bb::stress(ld, sec), bonds_.sigma_c[r], bonds_.tau_c[r],
+                                                static_cast<bb::Criterion>(bonds_.criterion[r]));
+        if (mode != bb::BreakMode::none) {
+          // Gone for good (P&C): from this step on the pair interacts by contact only. The loads at
+          // the break stay in the row for output.
+          bonds_.intact[r] = 0;
+          bonds_.mode[r] = static_cast<std::uint8_t>(mode);
+          bonds_.break_step[r] = step_no;
+          bonds_.f[r] = bonds_.t_i[r] = bonds_.t_j[r] = {};
+          continue;
+        }
       }
+      const bb::BondForce bf = bb::forces(ld, k);
+      bonds_.f[r] = bf.f;
+      bonds_.t_i[r] = bf.t_i;
+      bonds_.t_j[r] = bf.t_j;
     }
-    const bb::BondForce bf = bb::forces(ld, k);
-    bonds_.f[r] = bf.f;
-    bonds_.t_i[r] = bf.t_i;
-    bonds_.t_j[r] = bf.t_j;
-  }
+  });
 }
 
 BondCounts Simulation::bond_counts() const {

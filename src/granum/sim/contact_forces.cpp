@@ -106,26 +106,27 @@ void Simulation::rebuild() {
   if (m > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max() / 2))
     throw std::runtime_error("too many contact candidates (" + std::to_string(m) + ") for one process");
   pc_.resize(m);
-#pragma omp parallel for schedule(static) if (m >= cfg_.parallel_min)
-  for (std::size_t r = 0; r < m; ++r) {
-    const index_t i = pc_.i[r], j = pc_.j[r];
-    pc_.id_i[r] = p_.id[static_cast<std::size_t>(i)];
-    pc_.id_j[r] = p_.id[static_cast<std::size_t>(j)];
-    pc_.rm[r] =
-        contact::effective_radius_mass(p_.radius[static_cast<std::size_t>(i)], p_.radius[static_cast<std::size_t>(j)],
-                                       p_.mass[static_cast<std::size_t>(i)], p_.mass[static_cast<std::size_t>(j)]);
-    auto it = std::lower_bound(old.begin(), old.end(), std::pair{pc_.id_i[r], pc_.id_j[r]},
-                               [](const PairKey& k, const std::pair<ident_t, ident_t>& v) {
-                                 return k.a != v.first ? k.a < v.first : k.b < v.second;
-                               });
-    // A carried row was touching at the last evaluation: mark it so, so that pair_forces() clears
-    // its history if the pair has separated since (else a stale history would wait in the row
-    // until the pair touched again, and the result would depend on the rebuild timing).
-    if (it != old.end() && it->a == pc_.id_i[r] && it->b == pc_.id_j[r]) {
-      pc_.hist.set(r, old_h.get(it->h));
-      pc_.touching[r] = 1;
+  team_->for_shares(m, loop_min(), [&](int, std::size_t lo, std::size_t hi) {
+    for (std::size_t r = lo; r < hi; ++r) {
+      const index_t i = pc_.i[r], j = pc_.j[r];
+      pc_.id_i[r] = p_.id[static_cast<std::size_t>(i)];
+      pc_.id_j[r] = p_.id[static_cast<std::size_t>(j)];
+      pc_.rm[r] =
+          contact::effective_radius_mass(p_.radius[static_cast<std::size_t>(i)], p_.radius[static_cast<std::size_t>(j)],
+                                         p_.mass[static_cast<std::size_t>(i)], p_.mass[static_cast<std::size_t>(j)]);
+      auto it = std::lower_bound(old.begin(), old.end(), std::pair{pc_.id_i[r], pc_.id_j[r]},
+                                 [](const PairKey& k, const std::pair<ident_t, ident_t>& v) {
+                                   return k.a != v.first ? k.a < v.first : k.b < v.second;
+                                 });
+      // A carried row was touching at the last evaluation: mark it so, so that pair_forces() clears
+      // its history if the pair has separated since (else a stale history would wait in the row
+      // until the pair touched again, and the result would depend on the rebuild timing).
+      if (it != old.end() && it->a == pc_.id_i[r] && it->b == pc_.id_j[r]) {
+        pc_.hist.set(r, old_h.get(it->h));
+        pc_.touching[r] = 1;
+      }
     }
-  }
+  });
 
   old_h = pc_.hist.layout();  // free the old history before the gather lists are built
   std::vector<PairKey>().swap(old);
@@ -147,55 +148,58 @@ void Simulation::rebuild() {
           static_cast<std::int32_t>((r << 1) | 1);
     }
   }
-#pragma omp parallel for schedule(dynamic, 512) if (n >= cfg_.parallel_min)
-  for (std::size_t k = 0; k < n; ++k) {
-    auto partner = [&](std::int32_t ref) {
-      const std::size_t r = static_cast<std::size_t>(ref >> 1);
-      return (ref & 1) ? pc_.id_i[r] : pc_.id_j[r];
-    };
-    std::sort(pc_.refs.begin() + pc_.start[k], pc_.refs.begin() + pc_.start[k + 1],
-              [&](std::int32_t a, std::int32_t b) { return partner(a) < partner(b); });
-  }
+  team_->for_shares(n, loop_min(), [&](int, std::size_t lo, std::size_t hi) {
+    for (std::size_t k = lo; k < hi; ++k) {
+      auto partner = [&](std::int32_t ref) {
+        const std::size_t r = static_cast<std::size_t>(ref >> 1);
+        return (ref & 1) ? pc_.id_i[r] : pc_.id_j[r];
+      };
+      std::sort(pc_.refs.begin() + pc_.start[k], pc_.refs.begin() + pc_.start[k + 1],
+                [&](std::int32_t a, std::int32_t b) { return partner(a) < partner(b); });
+    }
+  });
 
   // Wall rows: every (grain, wall) within the skin, per grain in wall order.
   const std::size_t nw = walls_.size();
   wc_.start.assign(n + 1, 0);
   std::vector<std::uint64_t> mask(n, 0);  // up to 64 walls per grain row block
-#pragma omp parallel for schedule(static) if (n >= cfg_.parallel_min)
-  for (std::size_t k = 0; k < n; ++k) {
-    std::uint64_t bits = 0;
-    int cnt = 0;
-    for (std::size_t w = 0; w < nw && w < 64; ++w) {
-      Vec3 nrm;
-      if (walls_[w].gap(p_.x[k], p_.radius[k], nrm) < skin_) {
-        bits |= (1ULL << w);
-        ++cnt;
+  team_->for_shares(n, loop_min(), [&](int, std::size_t lo, std::size_t hi) {
+    for (std::size_t k = lo; k < hi; ++k) {
+      std::uint64_t bits = 0;
+      int cnt = 0;
+      for (std::size_t w = 0; w < nw && w < 64; ++w) {
+        Vec3 nrm;
+        if (walls_[w].gap(p_.x[k], p_.radius[k], nrm) < skin_) {
+          bits |= (1ULL << w);
+          ++cnt;
+        }
       }
+      mask[k] = bits;
+      wc_.start[k + 1] = cnt;
     }
-    mask[k] = bits;
-    wc_.start[k + 1] = cnt;
-  }
+  });
   for (std::size_t k = 0; k < n; ++k) wc_.start[k + 1] += wc_.start[k];
   wc_.resize(static_cast<std::size_t>(wc_.start[n]));
-#pragma omp parallel for schedule(static) if (n >= cfg_.parallel_min)
-  for (std::size_t k = 0; k < n; ++k) {
-    std::size_t r = static_cast<std::size_t>(wc_.start[k]);
-    for (std::size_t w = 0; w < nw && w < 64; ++w) {
-      if (!(mask[k] & (1ULL << w))) continue;
-      wc_.p[r] = static_cast<index_t>(k);
-      wc_.w[r] = static_cast<int>(w);
-      wc_.id[r] = p_.id[k];
-      auto it = std::lower_bound(old_w.begin(), old_w.end(), std::pair{p_.id[k], static_cast<int>(w)},
-                                 [](const WallKey& key, const std::pair<ident_t, int>& v) {
-                                   return key.a != v.first ? key.a < v.first : key.w < v.second;
-                                 });
-      if (it != old_w.end() && it->a == p_.id[k] && it->w == static_cast<int>(w)) {
-        wc_.hist.set(r, old_wh.get(it->h));
-        wc_.touching[r] = 1;  // as for pair rows above
+  team_->for_shares(n, loop_min(), [&](int, std::size_t lo, std::size_t hi) {
+    for (std::size_t k = lo; k < hi; ++k) {
+      std::size_t r = static_cast<std::size_t>(wc_.start[k]);
+      for (std::size_t w = 0; w < nw && w < 64; ++w) {
+        if (!(mask[k] & (1ULL << w))) continue;
+        wc_.p[r] = static_cast<index_t>(k);
+        wc_.w[r] = static_cast<int>(w);
+        wc_.id[r] = p_.id[k];
+        auto it = std::lower_bound(old_w.begin(), old_w.end(), std::pair{p_.id[k], static_cast<int>(w)},
+                                   [](const WallKey& key, const std::pair<ident_t, int>& v) {
+                                     return key.a != v.first ? key.a < v.first : key.w < v.second;
+                                   });
+        if (it != old_w.end() && it->a == p_.id[k] && it->w == static_cast<int>(w)) {
+          wc_.hist.set(r, old_wh.get(it->h));
+          wc_.touching[r] = 1;  // as for pair rows above
+        }
+        ++r;
       }
-      ++r;
     }
-  }
+  });
   wc_.by_wall_id.resize(wc_.size());
   for (std::size_t r = 0; r < wc_.size(); ++r) wc_.by_wall_id[r] = static_cast<std::int64_t>(r);
   std::sort(wc_.by_wall_id.begin(), wc_.by_wall_id.end(), [&](std::int64_t a, std::int64_t b) {
@@ -210,8 +214,41 @@ void Simulation::rebuild() {
   wall_at_rebuild_.resize(nw);
   for (std::size_t w = 0; w < nw; ++w) wall_at_rebuild_[w] = walls_[w].displacement;
   resolve_bonds();  // slots changed with the reorder; bond rows are kept by id key
+  split_shares();
   need_rebuild_ = false;
   ++diag_.rebuilds;
+}
+
+void Simulation::split_shares() {
+  const std::size_t n = p_.n_owned();
+  const int parts = team_->size();
+  grain_at_.assign(static_cast<std::size_t>(parts) + 1, n);
+  grain_at_[0] = 0;
+  // Estimated cost of a grain: its drift and gather, its rows as first grain, and each contact it
+  // had at the last evaluation (a touching row costs several times a separated one). A pour has
+  // its contacts at the bottom: shares of equal grain counts would leave one thread idle.
+  if (parts > 1) {
+    std::vector<std::size_t> rows_of(n, 0);
+    for (const index_t i : pc_.i) ++rows_of[static_cast<std::size_t>(i)];
+    auto cost = [&](std::size_t k) { return 8 + 4 * rows_of[k] + 16 * static_cast<std::size_t>(p_.contacts[k]); };
+    std::size_t total = 0;
+    for (std::size_t k = 0; k < n; ++k) total += cost(k);
+    std::size_t sum = 0;
+    int t = 1;
+    for (std::size_t k = 0; k < n && t < parts; ++k) {
+      while (t < parts && sum >= total * static_cast<std::size_t>(t) / static_cast<std::size_t>(parts))
+        grain_at_[static_cast<std::size_t>(t++)] = k;
+      sum += cost(k);
+    }
+  }
+  pair_at_.resize(static_cast<std::size_t>(parts) + 1);
+  wall_at_.resize(static_cast<std::size_t>(parts) + 1);
+  for (std::size_t t = 0; t <= static_cast<std::size_t>(parts); ++t) {
+    const std::size_t g = grain_at_[t];
+    pair_at_[t] =
+        static_cast<std::size_t>(std::lower_bound(pc_.i.begin(), pc_.i.end(), static_cast<index_t>(g)) - pc_.i.begin());
+    wall_at_[t] = static_cast<std::size_t>(wc_.start[g]);
+  }
 }
 
 const char* Simulation::pair_kernel() const {
@@ -220,7 +257,6 @@ const char* Simulation::pair_kernel() const {
 }
 
 void Simulation::pair_forces() {
-  const std::size_t m = pc_.size();
   const int nm = materials_.size();
   const real_t dt = cfg_.dt;
   const Domain dom = cfg_.domain;
@@ -258,12 +294,15 @@ void Simulation::pair_forces() {
     };
     const SimdPairLaw vec = cfg_.simd && simd_enabled() ? simd_law<Law>() : SimdPairLaw::none;
     if (vec == SimdPairLaw::none) {
-#pragma omp parallel for schedule(static) reduction(max : max_ratio) if (m >= cfg_.parallel_min)
-      for (std::size_t r = 0; r < m; ++r) row(r, max_ratio);
+      max_ratio = max_over(pc_.size(), pair_at_, [&](std::size_t lo, std::size_t hi) {
+        real_t ratio = 0;
+        for (std::size_t r = lo; r < hi; ++r) row(r, ratio);
+        return ratio;
+      });
       return 0;
     }
-    // Blocks of rows, each in whole vectors and the rest by the scalar row: the same per-row
-    // results as the loop above, on any thread count and vector width (pair_kernel_simd.hpp).
+    // Each share in whole vectors, the rest by the scalar row: the same per-row results as the
+    // loop above, on any thread count and vector width (pair_kernel_simd.hpp).
     PairKernelRows rows;
     rows.i = pc_.i.data();
     rows.j = pc_.j.data();
@@ -285,20 +324,18 @@ void Simulation::pair_forces() {
     rows.touching = pc_.touching.data();
     rows.dt = dt;
     rows.dom = dom;
-    constexpr std::size_t block = 512;
-    const std::size_t nblocks = (m + block - 1) / block;
-#pragma omp parallel for schedule(static) reduction(max : max_ratio) if (m >= cfg_.parallel_min)
-    for (std::size_t b = 0; b < nblocks; ++b) {
-      const std::size_t end = std::min(m, (b + 1) * block);
-      for (std::size_t r = pair_kernel_simd(vec, rows, b * block, end, max_ratio); r < end; ++r) row(r, max_ratio);
-    }
+    max_ratio = max_over(pc_.size(), pair_at_, [&](std::size_t lo, std::size_t hi) {
+      real_t ratio = 0;
+      const PairKernelRows mine = rows;  // on this thread's stack: the caller's frame is written by the caller
+      for (std::size_t r = pair_kernel_simd(vec, mine, lo, hi, ratio); r < hi; ++r) row(r, ratio);
+      return ratio;
+    });
     return 0;
   });
   diag_.max_overlap_ratio = max_ratio;
 }
 
 void Simulation::wall_forces() {
-  const std::size_t m = wc_.size();
   const std::size_t nm = static_cast<std::size_t>(materials_.size());
   const real_t dt = cfg_.dt;
   real_t max_ratio = diag_.max_overlap_ratio;
@@ -333,11 +370,14 @@ void Simulation::wall_forces() {
     };
     const SimdPairLaw vec = cfg_.simd && simd_enabled() ? simd_law<Law>() : SimdPairLaw::none;
     if (vec == SimdPairLaw::none) {
-#pragma omp parallel for schedule(static) reduction(max : max_ratio) if (m >= cfg_.parallel_min)
-      for (std::size_t r = 0; r < m; ++r) row(r, max_ratio);
+      max_ratio = std::max(max_ratio, max_over(wc_.size(), wall_at_, [&](std::size_t lo, std::size_t hi) {
+                             real_t ratio = 0;
+                             for (std::size_t r = lo; r < hi; ++r) row(r, ratio);
+                             return ratio;
+                           }));
       return 0;
     }
-    // As pair_forces(): blocks in whole vectors, the rest (and vectors with a disk or sphere wall)
+    // As pair_forces(): shares in whole vectors, the rest (and vectors with a disk or sphere wall)
     // by the scalar row.
     fill_simd_wall_table(walls_, wall_table_simd_);
     WallKernelRows rows;
@@ -360,16 +400,15 @@ void Simulation::wall_forces() {
     rows.overlap = wc_.overlap.data();
     rows.touching = wc_.touching.data();
     rows.dt = dt;
-    constexpr std::size_t block = 512;
-    const std::size_t nblocks = (m + block - 1) / block;
-#pragma omp parallel for schedule(static) reduction(max : max_ratio) if (m >= cfg_.parallel_min)
-    for (std::size_t b = 0; b < nblocks; ++b) {
-      const std::size_t end = std::min(m, (b + 1) * block);
-      for (std::size_t r = b * block; r < end;) {
-        r = wall_kernel_simd(vec, rows, r, end, max_ratio);
-        for (const std::size_t stop = std::min(end, r + 8); r < stop; ++r) row(r, max_ratio);
-      }
-    }
+    max_ratio = std::max(max_ratio, max_over(wc_.size(), wall_at_, [&](std::size_t lo, std::size_t hi) {
+                           real_t ratio = 0;
+                           const WallKernelRows mine = rows;  // as in pair_forces()
+                           for (std::size_t r = lo; r < hi;) {
+                             r = wall_kernel_simd(vec, mine, r, hi, ratio);
+                             for (const std::size_t stop = std::min(hi, r + 8); r < stop; ++r) row(r, ratio);
+                           }
+                           return ratio;
+                         }));
     return 0;
   });
   diag_.max_overlap_ratio = max_ratio;
@@ -398,12 +437,7 @@ void Simulation::gather(bool kick) {
   const Vec3 g = cfg_.gravity;
   const real_t alpha = cfg_.local_damping;
   const real_t h = 0.5 * cfg_.dt;
-  real_t vmax2 = 0;
-  int bad = 0;
-  // clang-format off
-#pragma omp parallel for schedule(static) reduction(max : vmax2) reduction(| : bad) if (n >= cfg_.parallel_min)
-  // clang-format on
-  for (std::size_t k = 0; k < n; ++k) {
+  auto grain = [&](std::size_t k, real_t & vmax2, int& bad) __attribute__((always_inline)) {
     Vec3 f = p_.mass[k] * g, t{};
     int c = 0;
     for (std::int32_t s = pc_.start[k]; s < pc_.start[k + 1]; ++s) {
@@ -454,8 +488,22 @@ void Simulation::gather(bool kick) {
       vmax2 = std::max(vmax2, norm2(p_.v[k]));
       bad |= !(isfinite(p_.x[k]) && isfinite(p_.v[k]) && isfinite(p_.omega[k]));
     }
-  }
-  if (kick) check_step(vmax2, bad);
+  };
+  struct Checks {
+    real_t vmax2;  // largest |v|^2 after the kick [m^2/s^2]
+    int bad;       // a non-finite position or velocity
+  };
+  const Checks checks = team_->reduce<Checks>(
+      n, grain_at_, loop_min(), Checks{0, 0},
+      [&](std::size_t lo, std::size_t hi) {
+        Checks c{0, 0};
+        for (std::size_t k = lo; k < hi; ++k) grain(k, c.vmax2, c.bad);
+        return c;
+      },
+      [](Checks a, Checks b) {
+        return Checks{a.vmax2 < b.vmax2 ? b.vmax2 : a.vmax2, a.bad | b.bad};
+      });
+  if (kick) check_step(checks.vmax2, checks.bad);
 }
 
 }  // namespace granum::sim

@@ -1,8 +1,11 @@
 #include "granum/sim/simulation.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -18,6 +21,8 @@ Simulation::Simulation(state::MaterialTable materials, SimulationConfig cfg)
     : materials_(std::move(materials)), cfg_(std::move(cfg)) {
   if (!(cfg_.dt > 0)) throw std::invalid_argument("time step must be > 0");
   cells_.set_parallel_min(cfg_.parallel_min);
+  team_ = std::make_unique<Team>(1);  // until prepare() reads the thread count
+  cells_.set_team(team_.get());
   // History parts the configured models keep (Law::keeps_roll, keeps_state; sim/contact_table.hpp).
   contact::dispatch(cfg_.law, [&]<class Law>() {
     pc_.hist.keep_roll = wc_.hist.keep_roll = Law::keeps_roll;
@@ -74,6 +79,11 @@ void Simulation::prepare() {
   for (std::size_t k = 0; k < p_.n_owned(); ++k) r_min_ = std::min(r_min_, p_.radius[k]);
   if (p_.n_owned() == 0) r_min_ = 0;
   skin_ = cfg_.skin > 0 ? cfg_.skin : 0.2 * r_min_;
+  // the thread count of the caller's OpenMP setting (--threads), as an OpenMP loop here would use
+  if (!team_ || team_->size() != omp_get_max_threads()) {
+    team_ = std::make_unique<Team>(omp_get_max_threads());
+    cells_.set_team(team_.get());
+  }
   prepared_ = true;
 }
 
@@ -139,7 +149,6 @@ real_t Simulation::first_half() {
   const real_t h = 0.5 * cfg_.dt, dt = cfg_.dt;
   const std::size_t n = p_.n_owned();
   const bool track = x_at_rebuild_.size() == n && !need_rebuild_;
-  real_t maxd2 = 0;
   auto grain = [&](std::size_t k, real_t & m2) __attribute__((always_inline)) {
     p_.v[k] += (h * p_.inv_mass[k]) * p_.force[k];
     p_.omega[k] += (h * p_.inv_inertia[k]) * p_.torque[k];
@@ -149,13 +158,13 @@ real_t Simulation::first_half() {
     // displacement since the last rebuild, minimum image (a wrapped grain has not moved by L)
     if (track) m2 = std::max(m2, norm2(cfg_.domain.separation(x_at_rebuild_[k], p_.x[k])));
   };
-  if (!(cfg_.simd && simd_enabled())) {
-#pragma omp parallel for schedule(static) reduction(max : maxd2) if (n >= cfg_.parallel_min)
-    for (std::size_t k = 0; k < n; ++k) grain(k, maxd2);
-    return std::sqrt(maxd2);
-  }
-  // In blocks, each in whole vectors and the rest by the loop above: the same bits
-  // (sim/drift_kernel_simd.hpp).
+  if (!(cfg_.simd && simd_enabled()))
+    return std::sqrt(max_over(n, grain_at_, [&](std::size_t lo, std::size_t hi) {
+      real_t m2 = 0;
+      for (std::size_t k = lo; k < hi; ++k) grain(k, m2);
+      return m2;
+    }));
+  // Whole vectors, the rest by the loop above: the same bits (sim/drift_kernel_simd.hpp).
   DriftRows rows;
   rows.v = p_.v.data();
   rows.omega = p_.omega.data();
@@ -168,14 +177,12 @@ real_t Simulation::first_half() {
   rows.x_at_rebuild = track ? x_at_rebuild_.data() : nullptr;
   rows.dt = dt;
   rows.dom = cfg_.domain;
-  constexpr std::size_t block = 1024;
-  const std::size_t nblocks = (n + block - 1) / block;
-#pragma omp parallel for schedule(static) reduction(max : maxd2) if (n >= cfg_.parallel_min)
-  for (std::size_t b = 0; b < nblocks; ++b) {
-    const std::size_t end = std::min(n, (b + 1) * block);
-    for (std::size_t k = drift_kernel_simd(rows, b * block, end, maxd2); k < end; ++k) grain(k, maxd2);
-  }
-  return std::sqrt(maxd2);
+  return std::sqrt(max_over(n, grain_at_, [&](std::size_t lo, std::size_t hi) {
+    real_t m2 = 0;
+    const DriftRows mine = rows;  // as in pair_forces()
+    for (std::size_t k = drift_kernel_simd(mine, lo, hi, m2); k < hi; ++k) grain(k, m2);
+    return m2;
+  }));
 }
 
 bool Simulation::neighbor_update_due(real_t moved) const {

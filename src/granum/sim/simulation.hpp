@@ -1,11 +1,13 @@
 // Simulation: owns the whole state of one run and advances it by one time step (step()).
 // No globals; protocols and outputs act on it through this interface.
 #pragma once
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "granum/contact/contact_law.hpp"
 #include "granum/core/domain.hpp"
+#include "granum/core/team.hpp"
 #include "granum/neighbor/neighbor_list.hpp"
 #include "granum/sim/bond_table.hpp"
 #include "granum/sim/contact_table.hpp"
@@ -26,10 +28,12 @@ struct SimulationConfig {
   real_t max_overlap = 0.1;      // blow-up when delta / min(R_i, R_j) exceeds this [-]
   real_t max_step_travel = 0.1;  // blow-up when |v| dt exceeds this fraction of R_min [-]
   int reorder_every = 20;        // sort the store by cell every this many rebuilds (0: never)
-  // Loops over fewer items run on one thread: an OpenMP fork/join costs microseconds (far more on
-  // a loaded machine), more than the work of a few thousand grains. Tests of thread-count
-  // independence set 0.
-  std::size_t parallel_min = 4096;
+  // With fewer grains the step's loops run on the calling thread alone. Handing a loop to the team
+  // (core/team.hpp) costs about a microsecond, but on a small case the data a thread must read
+  // from the other core's cache costs more than its half of the work saves: on the project's
+  // 2-core machine a second thread made the 500-grain demo 1.3-1.5x slower and the 2,951-grain
+  // Sample 2 1.1-1.3x faster (bench/README.md). Tests of thread-count independence set 0.
+  std::size_t parallel_min = 2048;
   // The vector kernels: pair and wall rows where the law has one (sim/pair_kernel_simd.hpp) and
   // the first half step (drift_kernel_simd.hpp); bitwise the results of the scalar loops, which
   // tests compare them with (false runs the scalar loops, as GRANUM_SIMD=off does).
@@ -160,6 +164,7 @@ class Simulation {
  private:
   void prepare();
   void rebuild();
+  void split_shares();
   void update_walls();
   real_t first_half();  // returns the largest displacement since the last rebuild [m]
   bool neighbor_update_due(real_t moved) const;
@@ -169,6 +174,16 @@ class Simulation {
   void resolve_bonds();                          // slots of bond rows and external forces, gather lists
   void gather(bool kick);                        // kick: and second_half (half kick, blow-up checks), in one pass
   void check_step(real_t vmax2, int bad) const;  // second_half's blow-up checks
+  // The loops of a step share out when the case has parallel_min grains (all or none of them: a
+  // thread should read what it wrote), else the caller runs them alone.
+  std::size_t loop_min() const {
+    return p_.n_owned() >= cfg_.parallel_min ? 0 : std::numeric_limits<std::size_t>::max();
+  }
+  // max over [0, n) of f(lo, hi) over the team's shares (exact: any thread count, same result)
+  template <class F>
+  real_t max_over(std::size_t n, const std::vector<std::size_t>& shares, F&& f) {
+    return team_->reduce<real_t>(n, shares, loop_min(), real_t{0}, f, [](real_t a, real_t b) { return a < b ? b : a; });
+  }
   [[noreturn]] void blow_up(const std::string& what) const;
 
   state::MaterialTable materials_;
@@ -181,6 +196,12 @@ class Simulation {
   std::vector<real_t> wall_pair_table_simd_;   // wall_pairs_ likewise
   std::vector<real_t> wall_table_simd_;        // the walls' shapes and velocities, each step
   int uniform_material_ = -1;                  // the grains' one material at the last rebuild, or -1
+  std::unique_ptr<Team> team_;                 // the step's threads, made by prepare()
+  // The team's shares of grains, of equal estimated work (rows and contacts per grain), and of
+  // the pair and wall rows, split where the grain shares are (rows are in order of their first
+  // grain): a thread evaluates the rows of the grains it moved and gathers them, so that their
+  // data stays in that core's cache. Set by rebuild() (split_shares).
+  std::vector<std::size_t> grain_at_, pair_at_, wall_at_;
   neighbor::CellList cells_;
   PairContacts pc_;
   WallContacts wc_;
