@@ -326,8 +326,7 @@ void Simulation::pair_forces() {
     rows.dom = dom;
     max_ratio = max_over(pc_.size(), pair_at_, [&](std::size_t lo, std::size_t hi) {
       real_t ratio = 0;
-      const PairKernelRows mine = rows;  // on this thread's stack: the caller's frame is written by the caller
-      for (std::size_t r = pair_kernel_simd(vec, mine, lo, hi, ratio); r < hi; ++r) row(r, ratio);
+      for (std::size_t r = pair_kernel_simd(vec, rows, lo, hi, ratio); r < hi; ++r) row(r, ratio);
       return ratio;
     });
     return 0;
@@ -402,9 +401,8 @@ void Simulation::wall_forces() {
     rows.dt = dt;
     max_ratio = std::max(max_ratio, max_over(wc_.size(), wall_at_, [&](std::size_t lo, std::size_t hi) {
                            real_t ratio = 0;
-                           const WallKernelRows mine = rows;  // as in pair_forces()
                            for (std::size_t r = lo; r < hi;) {
-                             r = wall_kernel_simd(vec, mine, r, hi, ratio);
+                             r = wall_kernel_simd(vec, rows, r, hi, ratio);
                              for (const std::size_t stop = std::min(hi, r + 8); r < stop; ++r) row(r, ratio);
                            }
                            return ratio;

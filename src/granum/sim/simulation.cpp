@@ -80,7 +80,7 @@ void Simulation::prepare() {
   if (p_.n_owned() == 0) r_min_ = 0;
   skin_ = cfg_.skin > 0 ? cfg_.skin : 0.2 * r_min_;
   // the thread count of the caller's OpenMP setting (--threads), as an OpenMP loop here would use
-  if (!team_ || team_->size() != omp_get_max_threads()) {
+  if (team_->size() != omp_get_max_threads()) {
     team_ = std::make_unique<Team>(omp_get_max_threads());
     cells_.set_team(team_.get());
   }
@@ -179,8 +179,7 @@ real_t Simulation::first_half() {
   rows.dom = cfg_.domain;
   return std::sqrt(max_over(n, grain_at_, [&](std::size_t lo, std::size_t hi) {
     real_t m2 = 0;
-    const DriftRows mine = rows;  // as in pair_forces()
-    for (std::size_t k = drift_kernel_simd(mine, lo, hi, m2); k < hi; ++k) grain(k, m2);
+    for (std::size_t k = drift_kernel_simd(rows, lo, hi, m2); k < hi; ++k) grain(k, m2);
     return m2;
   }));
 }
