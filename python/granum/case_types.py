@@ -390,6 +390,8 @@ class StageDict(TypedDict, total=False):
     max_time: float
     # [steps] kinetic_energy_below, kinetic_energy_per_grain_below: steps between the tests
     check_every: int
+    # [s] kinetic_energy_below, kinetic_energy_per_grain_below: the stage ends only when the condition has held at every test over this time (a settling sample is quiet for moments between its slips)
+    hold_time: float
 
 
 class OutputDict(TypedDict, total=False):

@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "granum/app/case_builder.hpp"
 #include "granum/app/case_parser.hpp"
 #include "granum/app/runner.hpp"
@@ -95,6 +97,71 @@ max_time = 0.5
   EXPECT_EQ(st[1].end_reason, "condition");
   EXPECT_LT(run.r->sim().kinetic_energy() + run.r->sim().rotational_energy(), 1e-9);
   EXPECT_EQ((st[1].step_end - st[1].step_start) % 10, 0);
+}
+
+// hold_time against the flight of one grain thrown up at v0 (no contact, gravity g): its kinetic
+// energy m (v0 - g t)^2 / 2 is below X = m (g t_w)^2 / 2 from t_a - t_w to t_a + t_w around the
+// apex t_a = v0 / g. Without a hold the stage ends at t_a - t_w; with hold_time H < 2 t_w at
+// t_a - t_w + H; with H > 2 t_w the condition fails before it has held long enough and never holds
+// again (the grain falls on), so the stage runs to max_time.
+std::string thrown_grain() {
+  return R"(
+[simulation]
+dt = 2e-6
+gravity = [0, 0, -9.81]
+[contact]
+preset = "hertz_mindlin"
+[[material]]
+name = "glass"
+density = 2500
+youngs_modulus = 5e7
+poisson_ratio = 0.25
+restitution = 0.5
+friction = 0.5
+[[wall]]
+name = "floor"
+type = "plane"
+material = "glass"
+point = [0, 0, -10]
+normal = [0, 0, 1]
+[[particles]]
+lattice = { origin = [0, 0, 0], spacing = [1, 1, 1], counts = [1, 1, 1] }
+radius = 0.001
+material = "glass"
+velocity = [0, 0, 0.1]
+[[stage]]
+name = "apex"
+kinetic_energy_below = 2.0e-9
+check_every = 1
+max_time = 0.03
+[output]
+series_steps = 1000
+vtk = false
+)";
+}
+
+TEST(Runner, HoldTimeNeedsTheConditionThroughout) {
+  const double g = 9.81, v0 = 0.1, m = 2500 * 4.0 / 3.0 * M_PI * 1e-9;
+  const double t_w = std::sqrt(2 * 2.0e-9 / m) / g, t_a = v0 / g;
+  const double dt = 2e-6;
+  {
+    const RunResult run = run_case(thrown_grain(), "hold0");
+    const auto& st = run.r->state().stages[0];
+    EXPECT_EQ(st.end_reason, "condition");
+    EXPECT_NEAR(st.t_end, t_a - t_w, 3 * dt);
+  }
+  {
+    const double hold = t_w;  // half the window
+    const RunResult run = run_case(thrown_grain(), "hold1", {fmt::format("stage[1].hold_time={:.17g}", hold)});
+    const auto& st = run.r->state().stages[0];
+    EXPECT_EQ(st.end_reason, "condition");
+    EXPECT_NEAR(st.t_end, t_a - t_w + hold, 3 * dt);
+  }
+  {
+    const double hold = 3 * t_w;  // longer than the window
+    const RunResult run = run_case(thrown_grain(), "hold2", {fmt::format("stage[1].hold_time={:.17g}", hold)});
+    EXPECT_EQ(run.r->state().stages[0].end_reason, "max_time");
+  }
 }
 
 TEST(Runner, MaxTimeEndsAStageWithAWarning) {

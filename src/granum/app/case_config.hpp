@@ -159,6 +159,7 @@ struct StageSpec {
   real_t min_time = 0;               // [s], conditions other than time/steps
   std::optional<real_t> max_time;    // [s]; the stage ends with a warning when reached
   std::int64_t check_every = 100;    // [steps], kinetic_energy_below
+  real_t hold_time = 0;              // [s], kinetic energy conditions: met at every test over this time
   std::optional<Vec3> gravity;
   std::vector<StageWallMotion> walls;
   bool poured = false;                 // the end condition counts only once every pour has inserted all its grains

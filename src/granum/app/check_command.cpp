@@ -38,6 +38,10 @@ namespace granum::app {
 
 namespace {
 
+std::string held(const StageSpec& s) {
+  return s.hold_time > 0 ? fmt::format(" at every test over {:g} s", s.hold_time) : std::string();
+}
+
 std::string describe_end(const StageSpec& s) {
   switch (s.end) {
     case EndKind::time:
@@ -45,7 +49,7 @@ std::string describe_end(const StageSpec& s) {
     case EndKind::steps:
       return fmt::format("after {:g} steps", s.value);
     case EndKind::kinetic_energy_below:
-      return fmt::format("when the kinetic energy is below {:g} J", s.value);
+      return fmt::format("when the kinetic energy is below {:g} J{}", s.value, held(s));
     case EndKind::wall_force_above:
       return fmt::format("when the force ({}) on {} exceeds {:g} N", s.component, s.wall, s.value);
     case EndKind::wall_pressure_above:
@@ -53,7 +57,7 @@ std::string describe_end(const StageSpec& s) {
     case EndKind::wall_displacement:
       return fmt::format("when {} has moved {:g} m", s.wall, s.value);
     case EndKind::kinetic_energy_per_grain_below:
-      return fmt::format("when the kinetic energy per grain is below {:g} J{}", s.value,
+      return fmt::format("when the kinetic energy per grain is below {:g} J{}{}", s.value, held(s),
                          s.poured ? " and all grains are poured" : "");
     case EndKind::poured:
       return "when all grains are poured";

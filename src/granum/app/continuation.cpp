@@ -24,6 +24,7 @@ std::string stage_signature(const StageSpec& s) {
   std::string t = fmt::format("{}|{}|{}|{:.17g}|{}|{}|{:.17g}|{:.17g}|{}|{}|{}|{}", s.name, s.kind,
                               static_cast<int>(s.end), s.value, s.wall, s.component, s.area, s.min_time,
                               s.max_time ? fmt::format("{:.17g}", *s.max_time) : "-", s.check_every, s.poured, s.owner);
+  if (s.hold_time > 0) t += fmt::format("|hold{:.17g}", s.hold_time);
   if (s.gravity) t += fmt::format("|g{:.17g},{:.17g},{:.17g}", s.gravity->x, s.gravity->y, s.gravity->z);
   if (s.remove_above) t += fmt::format("|rm{:.17g},{}", *s.remove_above, s.remove_by_top);
   for (const auto& w : s.walls) t += "|" + w.wall + ":" + motion_text(w.motion);

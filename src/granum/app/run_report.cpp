@@ -55,9 +55,8 @@ std::string phase_line(const sim::Simulation& sim, const RunTimings& t) {
   const double wall = t.segment_wall_seconds;
   if (wall <= 0 || ph.steps == 0) return {};
   const auto pct = [&](double x) { return 100 * x / wall; };
-  std::string s =
-      fmt::format("time {:.3g} s: contacts {:.0f} % ({} kernel), walls {:.0f} %", wall, pct(ph.contacts),
-                  sim.pair_kernel(), pct(ph.walls));
+  std::string s = fmt::format("time {:.3g} s: contacts {:.0f} % ({} kernel), walls {:.0f} %", wall, pct(ph.contacts),
+                              sim.pair_kernel(), pct(ph.walls));
   if (ph.bonds > 0.005 * wall) s += fmt::format(", bonds {:.0f} %", pct(ph.bonds));
   s += fmt::format(
       ", neighbour lists {:.0f} % ({} rebuilds), integration {:.0f} %, gather {:.0f} %, outputs and protocol {:.0f} %",
@@ -209,7 +208,8 @@ void write_case_json(JsonWriter& j, const CaseConfig& c) {
     if (s.end == EndKind::wall_pressure_above) j.value("area", s.area);
     if (s.end != EndKind::time && s.end != EndKind::steps) j.value("min_time", s.min_time);
     if (s.max_time) j.value("max_time", *s.max_time);
-    if (s.end == EndKind::kinetic_energy_below) j.value("check_every", s.check_every);
+    if (s.end == EndKind::kinetic_energy_below || s.end == EndKind::kinetic_energy_per_grain_below)
+      j.value("check_every", s.check_every).value("hold_time", s.hold_time);
     if (s.gravity) j.vec("gravity", s.gravity->x, s.gravity->y, s.gravity->z);
     if (s.poured) j.value("poured", true);
     if (s.remove_above) j.value("remove_above", *s.remove_above).value("remove_by", s.remove_by_top ? "top" : "center");

@@ -270,6 +270,7 @@ void Runner::begin_stage() {
   }
   pick_tracks(s.name);
   st_.stage_t0 = sim.time();
+  st_.held_since = -1;
   st_.stage_step0 = sim.step_count();
   st_.wall_disp0.clear();
   for (const auto& w : sim.walls()) st_.wall_disp0.push_back(w.displacement);
@@ -365,7 +366,7 @@ std::string Runner::stage_quantity_text(const StageSpec& s) const {
   }
 }
 
-std::string Runner::check_end(const StageSpec& s) const {
+std::string Runner::check_end(const StageSpec& s) {
   const sim::Simulation& sim = *b_.sim;
   const double elapsed = sim.time() - st_.stage_t0;
   const double half = 0.5 * sim.dt();
@@ -384,7 +385,15 @@ std::string Runner::check_end(const StageSpec& s) const {
       auto x = const_cast<Runner*>(this)->lab_context();
       if (labs_[static_cast<std::size_t>(s.owner)]->stage_done(x, s)) return "condition";
     } else if (s.end == EndKind::kinetic_energy_below || s.end == EndKind::kinetic_energy_per_grain_below) {
-      if (steps % s.check_every == 0 && stage_quantity(s) < s.value) return "condition";
+      // hold_time: a settling sample has quiet moments between its slips; the condition counts only
+      // when it has held at every test over hold_time.
+      if (steps % s.check_every == 0) {
+        if (stage_quantity(s) >= s.value)
+          st_.held_since = -1;
+        else if (st_.held_since < 0)
+          st_.held_since = sim.time();
+        if (st_.held_since >= 0 && sim.time() - st_.held_since >= s.hold_time - half) return "condition";
+      }
     } else if (stage_quantity(s) >=
                s.value * (1 - 1e-12)) {  // a constant-speed wall lands on its value within rounding
       return "condition";

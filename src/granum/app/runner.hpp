@@ -110,7 +110,7 @@ class Runner {
  private:
   void begin_stage();
   // The end reason ("condition", "max_time") when the current stage is over, else "".
-  std::string check_end(const StageSpec& s) const;
+  std::string check_end(const StageSpec& s);
   void end_stage(const std::string& reason);
   void apply_servos();
   // Puts sim wall w under the motion m from now on (a stage's [stage.walls.NAME] or a lab test's servo).

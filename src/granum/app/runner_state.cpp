@@ -6,7 +6,7 @@ namespace granum::app {
 
 namespace {
 
-constexpr std::uint32_t kMagic = 0x47525333;  // "GRS3"
+constexpr std::uint32_t kMagic = 0x47525334;  // "GRS4"
 
 using Out = ByteWriter;
 using In = ByteReader;
@@ -19,6 +19,7 @@ std::vector<std::uint8_t> encode(const RunnerState& s) {
   o.u64(s.stage);
   o.u64(s.stage_started);
   o.f64(s.stage_t0);
+  o.f64(s.held_since);
   o.i64(s.stage_step0);
   o.u64(s.wall_disp0.size());
   for (const auto& v : s.wall_disp0) o.vec(v);
@@ -83,6 +84,7 @@ RunnerState decode_runner_state(const std::vector<std::uint8_t>& bytes) {
   s.stage = static_cast<std::uint32_t>(in.u64());
   s.stage_started = in.u64() != 0;
   s.stage_t0 = in.f64();
+  s.held_since = in.f64();
   s.stage_step0 = in.i64();
   s.wall_disp0.resize(in.count(24));
   for (auto& v : s.wall_disp0) v = in.vec();

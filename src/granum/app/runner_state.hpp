@@ -31,6 +31,7 @@ struct RunnerState {
   std::uint32_t stage = 0;     // index of the current stage
   bool stage_started = false;  // its start actions (insertion, wall motions, gravity) are done
   double stage_t0 = 0;         // [s]
+  double held_since = -1;      // [s]: the stage's condition has held at every test since; -1: not held
   std::int64_t stage_step0 = 0;
   std::vector<Vec3> wall_disp0;  // wall displacements at the stage start [m]
   std::int64_t series_next = 0;  // index of the next time-cadence series row

@@ -129,6 +129,9 @@ const KeyTable& stage_condition_keys() {
            "min_time"},
           {"check_every", KeyType::integer, "steps", Range::closed(1, 1000000000), 100, "",
            "kinetic_energy_below, kinetic_energy_per_grain_below: steps between the tests"},
+          {"hold_time", KeyType::number, "s", Range::non_negative(), 0, "",
+           "kinetic_energy_below, kinetic_energy_per_grain_below: the stage ends only when the condition has held at "
+           "every test over this time (a settling sample is quiet for moments between its slips)"},
       },
       "stage"};
   return t;

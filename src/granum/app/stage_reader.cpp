@@ -73,8 +73,8 @@ StageSpec read_stage(const TableReader& r, const CaseConfig& c) {
     if (!conditional && r.has(key))
       r.fail(key, fmt::format("applies only to stages that end on a condition, not on {}", to_string(s.end)));
   const bool ke = s.end == EndKind::kinetic_energy_below || s.end == EndKind::kinetic_energy_per_grain_below;
-  if (!ke && r.has("check_every"))
-    r.fail("check_every", "applies only to kinetic_energy_below and kinetic_energy_per_grain_below");
+  for (const char* key : {"check_every", "hold_time"})
+    if (!ke && r.has(key)) r.fail(key, "applies only to kinetic_energy_below and kinetic_energy_per_grain_below");
   s.remove_above = r.opt_number("remove_above");
   if (auto by = r.opt_choice("remove_by", {"center", "top"})) {
     if (!s.remove_above) r.fail("remove_by", "applies only together with remove_above");
@@ -84,6 +84,11 @@ StageSpec read_stage(const TableReader& r, const CaseConfig& c) {
   s.max_time = r.opt_number("max_time");
   if (s.max_time && *s.max_time < s.min_time) r.fail("max_time", "must not be less than min_time");
   s.check_every = r.integer_or_default("check_every");
+  s.hold_time = r.number_or_default("hold_time");
+  if (s.max_time && s.min_time + s.hold_time > *s.max_time)
+    r.fail("hold_time",
+           fmt::format("min_time + hold_time = {:g} s exceed max_time = {:g} s: the condition could never count",
+                       s.min_time + s.hold_time, *s.max_time));
   s.gravity = r.opt_vec3("gravity");
   if (const toml::node* n = r.node("walls")) {
     const auto* t = n->as_table();
