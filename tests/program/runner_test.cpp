@@ -104,40 +104,22 @@ max_time = 0.5
 // apex t_a = v0 / g. Without a hold the stage ends at t_a - t_w; with hold_time H < 2 t_w at
 // t_a - t_w + H; with H > 2 t_w the condition fails before it has held long enough and never holds
 // again (the grain falls on), so the stage runs to max_time.
+// tiny.toml with one grain, the floor far below it, and one stage that ends at the apex.
 std::string thrown_grain() {
-  return R"(
-[simulation]
-dt = 2e-6
-gravity = [0, 0, -9.81]
-[contact]
-preset = "hertz_mindlin"
-[[material]]
-name = "glass"
-density = 2500
-youngs_modulus = 5e7
-poisson_ratio = 0.25
-restitution = 0.5
-friction = 0.5
-[[wall]]
-name = "floor"
-type = "plane"
-material = "glass"
-point = [0, 0, -10]
-normal = [0, 0, 1]
-[[particles]]
-lattice = { origin = [0, 0, 0], spacing = [1, 1, 1], counts = [1, 1, 1] }
-radius = 0.001
-material = "glass"
-velocity = [0, 0, 0.1]
-[[stage]]
-name = "apex"
-kinetic_energy_below = 2.0e-9
-check_every = 1
-max_time = 0.03
-[output]
-series_steps = 1000
-vtk = false
-)";
+  std::string t = tiny();
+  const std::string settle = "[[stage]]\nname = \"settle\"\ntime = 0.002\n";
+  t.replace(t.find(settle), settle.size(),
+            "[[stage]]\nname = \"apex\"\nkinetic_energy_below = 2.0e-9\ncheck_every = 1\nmax_time = 0.03\n");
+  return t;
+}
+
+const std::vector<std::string> kThrown = {"particles[1].lattice.counts=[1,1,1]", "particles[1].velocity=[0,0,0.1]",
+                                          "wall[1].point=[0,0,-10]"};
+
+std::vector<std::string> thrown_with(const std::string& set) {
+  std::vector<std::string> v = kThrown;
+  v.push_back(set);
+  return v;
 }
 
 TEST(Runner, HoldTimeNeedsTheConditionThroughout) {
@@ -145,21 +127,23 @@ TEST(Runner, HoldTimeNeedsTheConditionThroughout) {
   const double t_w = std::sqrt(2 * 2.0e-9 / m) / g, t_a = v0 / g;
   const double dt = 2e-6;
   {
-    const RunResult run = run_case(thrown_grain(), "hold0");
+    const RunResult run = run_case(thrown_grain(), "hold0", kThrown);
     const auto& st = run.r->state().stages[0];
     EXPECT_EQ(st.end_reason, "condition");
     EXPECT_NEAR(st.t_end, t_a - t_w, 3 * dt);
   }
   {
     const double hold = t_w;  // half the window
-    const RunResult run = run_case(thrown_grain(), "hold1", {fmt::format("stage[1].hold_time={:.17g}", hold)});
+    const RunResult run =
+        run_case(thrown_grain(), "hold1", thrown_with(fmt::format("stage[1].hold_time={:.17g}", hold)));
     const auto& st = run.r->state().stages[0];
     EXPECT_EQ(st.end_reason, "condition");
     EXPECT_NEAR(st.t_end, t_a - t_w + hold, 3 * dt);
   }
   {
     const double hold = 3 * t_w;  // longer than the window
-    const RunResult run = run_case(thrown_grain(), "hold2", {fmt::format("stage[1].hold_time={:.17g}", hold)});
+    const RunResult run =
+        run_case(thrown_grain(), "hold2", thrown_with(fmt::format("stage[1].hold_time={:.17g}", hold)));
     EXPECT_EQ(run.r->state().stages[0].end_reason, "max_time");
   }
 }

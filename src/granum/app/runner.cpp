@@ -382,7 +382,7 @@ std::string Runner::check_end(const StageSpec& s) {
   if (elapsed >= s.min_time - half && (!s.poured || all_poured())) {
     if (s.end == EndKind::poured) return "condition";
     if (s.end == EndKind::lab_test) {
-      auto x = const_cast<Runner*>(this)->lab_context();
+      auto x = lab_context();
       if (labs_[static_cast<std::size_t>(s.owner)]->stage_done(x, s)) return "condition";
     } else if (s.end == EndKind::kinetic_energy_below || s.end == EndKind::kinetic_energy_per_grain_below) {
       // hold_time: a settling sample has quiet moments between its slips; the condition counts only

@@ -109,7 +109,8 @@ class Runner {
 
  private:
   void begin_stage();
-  // The end reason ("condition", "max_time") when the current stage is over, else "".
+  // The end reason ("condition", "max_time") when the current stage is over, else ""; keeps
+  // RunnerState::held_since of a hold_time.
   std::string check_end(const StageSpec& s);
   void end_stage(const std::string& reason);
   void apply_servos();
