@@ -17,8 +17,9 @@
 // Asserted: for the recommended model (mindlin_rescale) mean error <= 5 % on Tests 4 and 8, the
 // rigid-body limits within 0.5 % (gross sliding: Test 4 e_t = 1 - mu (1+e)/tan theta and
 // omega' = 2.5 mu (1+e) v_n / R, Tests 6-8 beta = -1 + x) and e itself; Test 7 with opposite spins
-// exact for every model; the stick branch of Tests 6 and 8 (x >= 4.5) negative for `mindlin`.
-// NOT met (printed, examples/chung-ooi/README.md): 5 % on Tests 6 and 7, for any model. Their
+// exact for every model; the stick branch of Tests 6 and 8 (x >= 4.5) negative for `mindlin`;
+// Tests 6 and 7 within 5 % up to the end of the microslip peak (x <= 2.1).
+// NOT met (printed, examples/chung-ooi/README.md): 5 % on the whole of Tests 6 and 7, for any model. Their
 // published stick branch (-0.14 .. -0.34 for Al alloy, -0.12 for nylon) is far more negative than
 // any Hertz-Mindlin law with the dashpot c_t = gamma sqrt(m* k_t) gives (about -0.01 .. -0.05); it
 // lies between that dashpot on the tangential effective mass 2/7 m* and no tangential dashpot.
@@ -87,6 +88,25 @@ Err error(const std::vector<real_t>& y, const Ref& r) {
   }
   return {sum_d / sum_r, max_d / (sum_r / static_cast<real_t>(y.size()))};
 }
+
+// The error over the published points with x <= x_max only.
+Err error_up_to(const std::vector<real_t>& y, const Ref& r, real_t x_max) {
+  Ref part;
+  std::vector<real_t> yp;
+  for (std::size_t i = 0; i < y.size(); ++i)
+    if (r.x[i] <= x_max) {
+      part.x.push_back(r.x[i]);
+      part.y.push_back(r.y[i]);
+      yp.push_back(y[i]);
+    }
+  return error(yp, part);
+}
+
+// Tests 6 and 7 are compared in full and, asserted, up to the end of the microslip peak (x <=
+// kMicroslipEnd, the published points 0.18 .. 2.09): gross sliding, the slip onset and the peak.
+// The published stick branch beyond it cannot be matched by one law for both materials: see
+// Test6StickBranchDependsOnPoissonRatioOnly.
+constexpr real_t kMicroslipEnd = 2.1;
 
 void report(const char* test, const char* series, TangentialKind m, const Ref& r, const std::vector<real_t>& y,
             const Err& e) {
@@ -256,8 +276,42 @@ TEST(ChungOoi, Test6SpinningSphereOnPlane) {
         }
       }
       report("6", mat.name, model, ref, beta, error(beta, ref));
+      const Err part = error_up_to(beta, ref, kMicroslipEnd);
+      std::printf("[chung-ooi 6] %-12s %-16s x <= %g: mean error %6.2f %%  largest %6.2f %%\n", mat.name,
+                  contact::to_string(model).c_str(), kMicroslipEnd, 100 * part.mean, 100 * part.max);
+      if (model == kRecommended) {
+        EXPECT_LE(part.mean, 0.05) << mat.name;
+      }
     }
   }
+}
+
+// The normalised outcome of a Hertz-Mindlin impact depends on Poisson's ratio, e and mu only:
+// scaling E and rho at fixed v_n scales the overlap and the contact time, not beta (the equations
+// of motion in delta / delta_max and t / t_c have no other parameter). Asserted: nylon's E and rho
+// with Al alloy's nu give Al alloy's beta within 1 % + 5e-4 (the rest: the case's fixed dt resolves the
+// longer nylon contact finer). So the published Al alloy and nylon curves may differ through nu
+// alone; printed: how much nylon's nu moves each model's beta.
+TEST(ChungOoi, Test6DependsOnPoissonRatioOnly) {
+  const real_t mu = 0.4, e = 0.5, vn = 0.2, R = 0.10;
+  const app::CaseConfig base = load("al-spin.toml");
+  for (TangentialKind model : kModels)
+    for (real_t x : {0.55, 1.45, 4.5, 24.0}) {
+      const real_t w0 = 3.5 * mu * (1 + e) * vn / (x * R);
+      auto beta = [&](real_t E, real_t nu, real_t rho) {
+        app::CaseConfig c = base;
+        set_material(c, E, nu, rho);
+        c.sources.at(0).angular_velocity = {0, w0, 0};
+        const Outcome o = run(c, model);
+        return -(o.a.v.x - R * o.a.w.y) / (-R * w0);
+      };
+      const real_t b_al = beta(7.0e10, 0.33, 2700), b_scaled = beta(2.5e9, 0.33, 1000), b_ny = beta(2.5e9, 0.4, 1000);
+      EXPECT_NEAR(b_scaled, b_al, 0.01 * std::fabs(b_al) + 5e-4) << contact::to_string(model) << " x " << x;
+      std::printf(
+          "[chung-ooi 6 scaling] %-16s x %5.2f  beta: Al alloy %+8.4f, nylon's E and rho with nu 0.33 "
+          "%+8.4f, nylon %+8.4f\n",
+          contact::to_string(model).c_str(), x, b_al, b_scaled, b_ny);
+    }
 }
 
 // ---- Test 7 ---------------------------------------------------------------------------------
@@ -297,6 +351,12 @@ TEST(ChungOoi, Test7TwoIdenticalSpinningSpheres) {
       }
     }
     report("7", "al-al", model, ref, beta, error(beta, ref));
+    const Err part = error_up_to(beta, ref, kMicroslipEnd);
+    std::printf("[chung-ooi 7] al-al        %-16s x <= %g: mean error %6.2f %%  largest %6.2f %%\n",
+                contact::to_string(model).c_str(), kMicroslipEnd, 100 * part.mean, 100 * part.max);
+    if (model == kRecommended) {
+      EXPECT_LE(part.mean, 0.05);
+    }
   }
 }
 
