@@ -4,8 +4,12 @@
 #    oedometer.target_pressure changes the test itself;
 #  - every step settled: p_top within pressure_tolerance of its target, and the plate's strain rate
 #    over the last settle_window below settlement_rate, both read back from series.csv;
-#  - seating does not disturb the sample: the coordination number, averaged over settle_window,
-#    never falls more than 10 % below its value at the seat's start (series.csv, run.json);
+#  - the seat's coordination fall that run.json reports (its least settle_window mean against the
+#    value at the seat's start) is the one series.csv shows, within 1 % (the two sample at
+#    different steps). It is not asserted to stay within 10 %: the loose sample compacts under the
+#    plate by collapses, and how deep the worst one goes depends on the packing: 6.6 % with this
+#    case's seed, 12-45 % with seeds 1-4 and 6, and 3-28 % at a quarter of the seat's speed
+#    (docs/oedometer.md, "What disturbs a sample during the seat");
 #  - a sample that is still settling when the plate is seated gets a warning;
 #  - e0 and u at the target from the seated plate gap (series.csv), against run.json;
 #  - no pressure drop flagged in an unloading stage;
@@ -53,10 +57,9 @@ for k in range(k0, k1 + 1):
         blocks.append(sum(z[b0:k]) / (k - b0))
         b0 = k
 zmin = min(blocks) if blocks else z[k0]
-if zmin < 0.9 * z[k0]:
-    fail.append(f"seating: coordination fell from {z[k0]:.4f} to {zmin:.4f} (more than 10 %)")
-if not 0 <= o["seating"]["coordination_drop"] <= 0.1:
-    fail.append(f"run.json seating {o['seating']}")
+drop = 1 - zmin / z[k0]
+if not (0 <= o["seating"]["coordination_drop"] < 1 and abs(o["seating"]["coordination_drop"] - drop) <= 0.01):
+    fail.append(f"run.json seating {o['seating']} against a fall of {drop:.4f} in series.csv")
 h_seated = ztop[k1] - zbot[k1]
 e0 = (A * h_seated - o["grain_volume"]) / o["grain_volume"]
 if abs(e0 - o["e0"]) > 1e-9 * e0:
@@ -87,7 +90,7 @@ if len(steps) != len(cfg["programme"]):
 for f in fail:
     print("FAIL", f)
 print(f"  programme: e0 {o['e0']:.4f}, 20 kPa at u = {1e3 * u:.4f} mm, C_c {o['c_c']:.4f}, C_s {o['c_s']:.4f}, "
-      f"seating coordination {z[k0]:.3f} -> least {zmin:.3f}")
+      f"seating coordination {z[k0]:.3f} -> least {zmin:.3f} ({100 * drop:.1f} % lower)")
 sys.exit(1 if fail else 0)
 PY
 # continue the finished run with a raised target: it goes on from the new load step, then unloads
@@ -131,8 +134,9 @@ grep -q "not at rest" "$work/run.out" && { echo "FAIL: the at-rest sample was wa
 grep -q '"status": "incomplete"' "$work/missed/run.json" || { echo "FAIL: run.json status is not incomplete"; status=1; }
 # seat_speed_factor = 0.5 halves the seat's speed limit: the plate's top speed in the seat (reached
 # while it approaches the sample) is half that of the first run, which began the seat from the
-# same state
-"$granum" run "$case" --out "$work/half" --quiet --set oedometer.seat_speed_factor=0.5 > "$work/half.out" 2>&1
+# same state (max_step_time raised: the slower seat takes longer)
+"$granum" run "$case" --out "$work/half" --quiet --set oedometer.seat_speed_factor=0.5 --set oedometer.max_step_time=1.2 \
+  > "$work/half.out" 2>&1
 rc=$?
 [[ $rc == 0 ]] || { echo "FAIL: seat_speed_factor=0.5 run exited $rc"; cat "$work/half.out"; status=1; }
 /usr/bin/python3 - "$work/run" "$work/half" << 'PY' || status=1
