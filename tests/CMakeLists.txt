@@ -14,6 +14,7 @@ endfunction()
 
 granum_test(unit_core unit unit/core_test.cpp)
 granum_test(unit_neighbor unit unit/neighbor_test.cpp)
+granum_test(unit_contact_rows unit unit/contact_rows_test.cpp)
 granum_test(unit_generate unit unit/generate_test.cpp)
 granum_test(unit_blowup unit unit/blowup_test.cpp)
 granum_test(unit_bond unit unit/bond_unit_test.cpp)

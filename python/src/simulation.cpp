@@ -347,16 +347,21 @@ class Runner {
 
   py::dict contacts() const {
     const auto& pc = ready().sim().pair_contacts();
+    const auto& ids = ready().sim().particles().id;
+    std::vector<std::int64_t> id_i(pc.size()), id_j(pc.size());
     std::vector<index_t> rows;
-    for (std::size_t k = 0; k < pc.size(); ++k)
+    for (std::size_t k = 0; k < pc.size(); ++k) {
+      id_i[k] = ids[static_cast<std::size_t>(pc.i[k])];
+      id_j[k] = ids[static_cast<std::size_t>(pc.j[k])];
       if (pc.touching[k]) rows.push_back(static_cast<index_t>(k));
+    }
     std::sort(rows.begin(), rows.end(), [&](index_t a, index_t b) {
       const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
-      return std::pair(pc.id_i[ua], pc.id_j[ua]) < std::pair(pc.id_i[ub], pc.id_j[ub]);
+      return std::pair(id_i[ua], id_j[ua]) < std::pair(id_i[ub], id_j[ub]);
     });
     py::dict d;
-    d["id_i"] = scalar_array<std::int64_t>(pc.id_i, rows);
-    d["id_j"] = scalar_array<std::int64_t>(pc.id_j, rows);
+    d["id_i"] = scalar_array<std::int64_t>(id_i, rows);
+    d["id_j"] = scalar_array<std::int64_t>(id_j, rows);
     d["overlap"] = scalar_array<double>(pc.overlap, rows);
     d["force"] = vec3_array(pc.f, rows);
     return d;

@@ -331,7 +331,8 @@ std::string contacts_vtp(const sim::Simulation& sim, bool binary) {
   for (std::size_t r = 0; r < pc.size(); ++r)
     if (pc.touching[r]) rows.push_back(r);
   std::sort(rows.begin(), rows.end(), [&](std::size_t a, std::size_t b) {
-    return pc.id_i[a] != pc.id_i[b] ? pc.id_i[a] < pc.id_i[b] : pc.id_j[a] < pc.id_j[b];
+    const ident_t ia = p.id[static_cast<std::size_t>(pc.i[a])], ib = p.id[static_cast<std::size_t>(pc.i[b])];
+    return ia != ib ? ia < ib : p.id[static_cast<std::size_t>(pc.j[a])] < p.id[static_cast<std::size_t>(pc.j[b])];
   });
   std::vector<Vec3> pts;
   std::vector<std::int64_t> conn, offs, ida, idb;
@@ -349,8 +350,8 @@ std::string contacts_vtp(const sim::Simulation& sim, bool binary) {
     conn.push_back(static_cast<std::int64_t>(pts.size()));
     pts.push_back(p.x[i] - d);
     offs.push_back(static_cast<std::int64_t>(conn.size()));
-    ida.push_back(pc.id_i[r]);
-    idb.push_back(pc.id_j[r]);
+    ida.push_back(p.id[i]);
+    idb.push_back(p.id[j]);
     fn.push_back(std::fabs(f_n));
     ft.push_back(norm(pc.f[r] - f_n * n));
     ov.push_back(pc.overlap[r]);

@@ -55,7 +55,7 @@ ContactEnergy contact_energy(const sim::Simulation& sim) {
     g.r_min = std::min(p.radius[i], p.radius[j]);
     g.length = p.radius[i] + p.radius[j];
     const auto [u_n, u_t] = row_energy(law, g, sim.pair(p.material[i], p.material[j]), pc.hist.get(r));
-    rows.emplace_back(pc.id_i[r], pc.id_j[r], u_n, u_t);
+    rows.emplace_back(p.id[i], p.id[j], u_n, u_t);
   }
   const std::size_t n_pairs = rows.size();
   for (std::size_t r = 0; r < wc.size(); ++r) {

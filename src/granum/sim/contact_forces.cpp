@@ -80,7 +80,8 @@ void Simulation::rebuild() {
     old.reserve(touching);
     old_w.reserve(touching_w);
     for (std::size_t r = 0; r < pc_.size(); ++r)
-      if (pc_.touching[r]) old.push_back({pc_.id_i[r], pc_.id_j[r], r});
+      if (pc_.touching[r])
+        old.push_back({p_.id[static_cast<std::size_t>(pc_.i[r])], p_.id[static_cast<std::size_t>(pc_.j[r])], r});
     for (std::size_t r = 0; r < wc_.size(); ++r)
       if (wc_.touching[r]) old_w.push_back({wc_.id[r], wc_.w[r], r});
     old_h.swap(pc_.hist);  // pc_.hist is left empty
@@ -109,19 +110,18 @@ void Simulation::rebuild() {
   team_->for_shares(m, loop_min(), [&](int, std::size_t lo, std::size_t hi) {
     for (std::size_t r = lo; r < hi; ++r) {
       const index_t i = pc_.i[r], j = pc_.j[r];
-      pc_.id_i[r] = p_.id[static_cast<std::size_t>(i)];
-      pc_.id_j[r] = p_.id[static_cast<std::size_t>(j)];
+      const ident_t id_i = p_.id[static_cast<std::size_t>(i)], id_j = p_.id[static_cast<std::size_t>(j)];
       pc_.rm[r] =
           contact::effective_radius_mass(p_.radius[static_cast<std::size_t>(i)], p_.radius[static_cast<std::size_t>(j)],
                                          p_.mass[static_cast<std::size_t>(i)], p_.mass[static_cast<std::size_t>(j)]);
-      auto it = std::lower_bound(old.begin(), old.end(), std::pair{pc_.id_i[r], pc_.id_j[r]},
+      auto it = std::lower_bound(old.begin(), old.end(), std::pair{id_i, id_j},
                                  [](const PairKey& k, const std::pair<ident_t, ident_t>& v) {
                                    return k.a != v.first ? k.a < v.first : k.b < v.second;
                                  });
       // A carried row was touching at the last evaluation: mark it so, so that pair_forces() clears
       // its history if the pair has separated since (else a stale history would wait in the row
       // until the pair touched again, and the result would depend on the rebuild timing).
-      if (it != old.end() && it->a == pc_.id_i[r] && it->b == pc_.id_j[r]) {
+      if (it != old.end() && it->a == id_i && it->b == id_j) {
         pc_.hist.set(r, old_h.get(it->h));
         pc_.touching[r] = 1;
       }
@@ -152,7 +152,7 @@ void Simulation::rebuild() {
     for (std::size_t k = lo; k < hi; ++k) {
       auto partner = [&](std::int32_t ref) {
         const std::size_t r = static_cast<std::size_t>(ref >> 1);
-        return (ref & 1) ? pc_.id_i[r] : pc_.id_j[r];
+        return p_.id[static_cast<std::size_t>((ref & 1) ? pc_.i[r] : pc_.j[r])];
       };
       std::sort(pc_.refs.begin() + pc_.start[k], pc_.refs.begin() + pc_.start[k + 1],
                 [&](std::int32_t a, std::int32_t b) { return partner(a) < partner(b); });

@@ -1,7 +1,8 @@
 // Contact tables: per-contact arrays for particle-particle and particle-wall contacts.
 //
-// Each candidate pair from the neighbour list owns one row: its slots, the ids of both sides
-// (the key, ARCHITECTURE.md), its history, and the force and torques of this step. Forces are
+// Each candidate pair from the neighbour list owns one row: its slots, whose ids are the key
+// (ARCHITECTURE.md; not stored: id[i], id[j] of the particle store), its history, and the force
+// and torques of this step. Forces are
 // computed once per row, then each grain gathers its rows in a fixed order (partners sorted by
 // id; walls by index), so the sum is bitwise independent of the thread count, the store order and
 // the rebuild timing (ARCHITECTURE.md). A row whose pair is not touching has zero history: when a
@@ -80,8 +81,7 @@ struct HistoryColumns {
 };
 
 struct PairContacts {
-  std::vector<index_t> i, j;  // slots; id_i < id_j
-  std::vector<ident_t> id_i, id_j;
+  std::vector<index_t> i, j;  // slots, id[i] < id[j]; kept valid when grains are removed
   HistoryColumns hist;
   // R* and m* of the pair, formed at the rebuild (contact::effective_radius_mass): they change
   // only when a radius or mass does, which needs a rebuild anyway. Saves a division per row.
@@ -98,8 +98,6 @@ struct PairContacts {
   void resize(std::size_t n) {
     i.resize(n);
     j.resize(n);
-    id_i.resize(n);
-    id_j.resize(n);
     hist.resize(n);
     rm.resize(n);
     f.assign(n, {});

@@ -51,6 +51,37 @@ void Simulation::remove_particles(const std::vector<ident_t>& ids) {
     const index_t s = p_.slot_of(id);
     if (s >= 0) slots.push_back(s);
   }
+  if (slots.empty()) return;
+  // The rows keep their slots valid until the rebuild that need_rebuild_ asks for: the survivors'
+  // slots move down (ParticleStore::remove keeps the order), a row with a removed side ends as a
+  // separated pair (its history goes with the grain). The rebuild reads the rows' keys from the
+  // slots, and so may anything that reads the rows before it.
+  std::vector<index_t> to(p_.size(), 0);
+  for (index_t s : slots) to[static_cast<std::size_t>(s)] = -1;
+  index_t next = 0;
+  for (auto& t : to) t = t < 0 ? -1 : next++;
+  for (std::size_t r = 0; r < pc_.size(); ++r) {
+    const index_t i = to[static_cast<std::size_t>(pc_.i[r])], j = to[static_cast<std::size_t>(pc_.j[r])];
+    if (i >= 0 && j >= 0) {
+      pc_.i[r] = i;
+      pc_.j[r] = j;
+      continue;
+    }
+    pc_.i[r] = pc_.j[r] = 0;  // the pair (0, 0) never touches (pair_forces: dist2 == 0)
+    pc_.touching[r] = 0;
+    pc_.hist.clear(r);
+    pc_.f[r] = pc_.t_i[r] = pc_.t_j[r] = {};
+    pc_.overlap[r] = 0;
+  }
+  for (std::size_t r = 0; r < wc_.size(); ++r) {
+    const index_t k = to[static_cast<std::size_t>(wc_.p[r])];
+    wc_.p[r] = k >= 0 ? k : 0;
+    if (k >= 0) continue;
+    wc_.touching[r] = 0;
+    wc_.hist.clear(r);
+    wc_.f[r] = wc_.t[r] = {};
+    wc_.overlap[r] = 0;
+  }
   p_.remove(slots);
   need_rebuild_ = true;
 }
@@ -223,8 +254,9 @@ void Simulation::blow_up(const std::string& what) const {
   }
   if (worst > 0) {
     if (wr < pc_.size())
-      s << "  largest overlap: grains " << pc_.id_i[wr] << " and " << pc_.id_j[wr] << ", delta = " << pc_.overlap[wr]
-        << " m = " << worst << " of the smaller radius (limit max_overlap = " << cfg_.max_overlap << ")\n";
+      s << "  largest overlap: grains " << p_.id[static_cast<std::size_t>(pc_.i[wr])] << " and "
+        << p_.id[static_cast<std::size_t>(pc_.j[wr])] << ", delta = " << pc_.overlap[wr] << " m = " << worst
+        << " of the smaller radius (limit max_overlap = " << cfg_.max_overlap << ")\n";
     else
       s << "  largest overlap: grain " << wc_.id[wr - pc_.size()] << " on wall '"
         << walls_[static_cast<std::size_t>(wc_.w[wr - pc_.size()])].name
@@ -306,7 +338,9 @@ std::vector<Simulation::SavedPairHistory> Simulation::saved_pair_history() const
   if (!pending_pairs_.empty() || !pending_walls_.empty()) return pending_pairs_;
   std::vector<SavedPairHistory> out;
   for (std::size_t r = 0; r < pc_.size(); ++r)
-    if (pc_.touching[r]) out.push_back({pc_.id_i[r], pc_.id_j[r], pc_.hist.get(r)});
+    if (pc_.touching[r])
+      out.push_back(
+          {p_.id[static_cast<std::size_t>(pc_.i[r])], p_.id[static_cast<std::size_t>(pc_.j[r])], pc_.hist.get(r)});
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.a != b.a ? a.a < b.a : a.b < b.b; });
   return out;
 }

@@ -1,0 +1,95 @@
+// The pair rows key their history by the ids of their slots' grains (sim/contact_table.hpp). When
+// grains are removed (a leveling), the rows must keep naming the right grains until the rebuild:
+// the survivors' pairs keep their history bit for bit, the removed grains' pairs are gone, and
+// every touching row still overlaps. Checked on a sheared pile of Hertz-Mindlin grains against the
+// history saved before the removal.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+
+#include "granum/core/rng.hpp"
+#include "helpers.hpp"
+
+using namespace granum;
+
+namespace {
+
+sim::Simulation sheared_pile() {
+  state::MaterialTable mt;
+  mt.add(test::material(1e8, 0.3, 2500, 0.5, 0.5, 0.05));
+  sim::SimulationConfig cfg;
+  cfg.law = contact::ContactLawConfig::preset("hertz_mindlin");
+  cfg.dt = 1e-6;
+  cfg.skin = 2e-4;
+  sim::Simulation s(mt, cfg);
+  CounterRng rng{7, 0, 0};
+  const real_t R = 1e-3, a = 1.998e-3;  // spacing below 2 R: every lattice neighbour touches
+  for (int k = 0; k < 4; ++k)
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 4; ++i) {
+        state::ParticleInit p;
+        p.radius = R * rng.uniform(0.9995, 1.0005);
+        p.x = {i * a, j * a, k * a};
+        p.v = {rng.uniform(-1e-4, 1e-4), rng.uniform(-1e-4, 1e-4), rng.uniform(-1e-4, 1e-4)};
+        p.omega = {rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1)};
+        s.add_particle(p);
+      }
+  return s;
+}
+
+using Key = std::pair<ident_t, ident_t>;
+
+std::map<Key, contact::ContactHistory> history(const sim::Simulation& s) {
+  std::map<Key, contact::ContactHistory> m;
+  for (const auto& h : s.saved_pair_history()) m[{h.a, h.b}] = h.h;
+  return m;
+}
+
+bool same(const Vec3& a, const Vec3& b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
+
+}  // namespace
+
+TEST(ContactRows, RemovingGrainsKeepsTheOtherPairsHistory) {
+  sim::Simulation s = sheared_pile();
+  s.run(50);
+  const auto before = history(s);
+  ASSERT_GT(before.size(), 50u);
+  const std::set<ident_t> gone{0, 21, 22, 63};  // a corner, two inner grains, the last slot
+  std::size_t nonzero = 0, kept = 0;
+  for (const auto& [k, h] : before) {
+    nonzero += norm(h.xi) > 0;
+    kept += !gone.count(k.first) && !gone.count(k.second);
+  }
+  ASSERT_GT(nonzero, before.size() / 2);  // the pile was sheared: the histories are not trivial
+  s.remove_particles({gone.begin(), gone.end()});
+
+  // Before any step: the rows name the survivors' pairs, with the history they had.
+  const auto after = history(s);
+  EXPECT_EQ(after.size(), kept);
+  EXPECT_EQ(s.contact_count(), static_cast<std::int64_t>(kept));
+  for (const auto& [k, h] : after) {
+    EXPECT_FALSE(gone.count(k.first) || gone.count(k.second)) << k.first << " " << k.second;
+    ASSERT_TRUE(before.count(k)) << k.first << " " << k.second;
+    EXPECT_TRUE(same(h.xi, before.at(k).xi) && same(h.m_roll, before.at(k).m_roll)) << k.first << " " << k.second;
+  }
+  const auto& p = s.particles();
+  const auto& pc = s.pair_contacts();
+  for (std::size_t r = 0; r < pc.size(); ++r) {
+    if (!pc.touching[r]) continue;
+    const auto i = static_cast<std::size_t>(pc.i[r]), j = static_cast<std::size_t>(pc.j[r]);
+    ASSERT_LT(i, p.size());
+    ASSERT_LT(j, p.size());
+    EXPECT_LT(norm(p.x[i] - p.x[j]), p.radius[i] + p.radius[j]);  // the same grains as before
+  }
+
+  // The next step rebuilds the rows: still the survivors' pairs, each overlapping.
+  s.step();
+  for (const auto& [k, h] : history(s)) EXPECT_FALSE(gone.count(k.first) || gone.count(k.second));
+  for (std::size_t r = 0; r < s.pair_contacts().size(); ++r) {
+    if (!s.pair_contacts().touching[r]) continue;
+    const auto i = static_cast<std::size_t>(s.pair_contacts().i[r]),
+               j = static_cast<std::size_t>(s.pair_contacts().j[r]);
+    EXPECT_LT(norm(p.x[i] - p.x[j]), p.radius[i] + p.radius[j]);
+  }
+}
