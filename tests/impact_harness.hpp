@@ -27,7 +27,7 @@ inline ImpactResult run_impact(sim::Simulation& sim, std::int64_t max_steps) {
     const auto& pc = sim.pair_contacts();
     for (std::size_t q = 0; q < pc.size(); ++q)
       if (pc.touching[q]) {
-        delta = pc.overlap[q];
+        delta = sim.pair_overlap(q);
         fn = norm(pc.f[q]);
       }
     const auto& wc = sim.wall_contacts();

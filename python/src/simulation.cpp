@@ -362,7 +362,10 @@ class Runner {
     py::dict d;
     d["id_i"] = scalar_array<std::int64_t>(id_i, rows);
     d["id_j"] = scalar_array<std::int64_t>(id_j, rows);
-    d["overlap"] = scalar_array<double>(pc.overlap, rows);
+    std::vector<double> overlap(pc.size(), 0);
+    for (index_t r : rows)
+      overlap[static_cast<std::size_t>(r)] = ready().sim().pair_overlap(static_cast<std::size_t>(r));
+    d["overlap"] = scalar_array<double>(overlap, rows);
     d["force"] = vec3_array(pc.f, rows);
     return d;
   }

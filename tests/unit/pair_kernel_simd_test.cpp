@@ -29,7 +29,6 @@ struct Rows {
   std::vector<int> material;
   std::vector<state::PairParams> pairs;
   std::vector<Vec3> xi, f, t_i, t_j;
-  std::vector<real_t> overlap;
   std::vector<std::uint8_t> touching;
   Domain dom;
 };
@@ -97,7 +96,6 @@ Rows random_rows(std::size_t m, std::uint64_t seed, bool uniform) {
     s.f.push_back(was ? Vec3{1, 2, 3} : Vec3{});  // stale values the kernel must overwrite
     s.t_i.push_back(was ? Vec3{4, 5, 6} : Vec3{});
     s.t_j.push_back(was ? Vec3{7, 8, 9} : Vec3{});
-    s.overlap.push_back(was ? 1e-6 : 0);
   }
   return s;
 }
@@ -117,7 +115,6 @@ void scalar_row(Rows& s, std::size_t r, real_t dt, real_t& ratio, Branches* b = 
     if (s.touching[r]) {
       s.touching[r] = 0;
       s.xi[r] = s.f[r] = s.t_i[r] = s.t_j[r] = {};
-      s.overlap[r] = 0;
     }
     return;
   }
@@ -133,7 +130,6 @@ void scalar_row(Rows& s, std::size_t r, real_t dt, real_t& ratio, Branches* b = 
   s.f[r] = cf.f;
   s.t_i[r] = cf.t_i;
   s.t_j[r] = cf.t_j;
-  s.overlap[r] = g.delta;
   ratio = std::max(ratio, g.delta / g.r_min);
   if (b) {  // |F_t| against mu |F_n|: at the cap the row slid
     const real_t fn = dot(cf.f, g.n);
@@ -161,7 +157,6 @@ sim::PairKernelRows view(Rows& s, const std::vector<real_t>& table, real_t dt, b
   a.f = s.f.data();
   a.t_i = s.t_i.data();
   a.t_j = s.t_j.data();
-  a.overlap = s.overlap.data();
   a.touching = s.touching.data();
   a.dt = dt;
   a.dom = s.dom;
@@ -192,8 +187,7 @@ void check_law(sim::SimdPairLaw law, const char* name) {
       for (std::size_t r = 0; r < m; ++r) {
         touching += ref.touching[r];
         const bool eq = same(ref.f[r], vec.f[r]) && same(ref.t_i[r], vec.t_i[r]) && same(ref.t_j[r], vec.t_j[r]) &&
-                        same(ref.xi[r], vec.xi[r]) && ref.touching[r] == vec.touching[r] &&
-                        std::memcmp(&ref.overlap[r], &vec.overlap[r], sizeof(real_t)) == 0;
+                        same(ref.xi[r], vec.xi[r]) && ref.touching[r] == vec.touching[r];
         if (!eq && differ++ < 3)
           ADD_FAILURE() << name << " on " << hwy::TargetName(target) << ": row " << r << " differs: f " << ref.f[r].x
                         << " vs " << vec.f[r].x << ", xi " << ref.xi[r].x << " vs " << vec.xi[r].x;

@@ -62,7 +62,7 @@ Balance compress(real_t speed, real_t travel) {
       const Vec3 d = p.x[i] - p.x[j];
       const Vec3 n = d / norm(d);
       contact::ContactGeometry g;
-      g.delta = pc.overlap[r];
+      g.delta = sim.pair_overlap(r);
       g.r_eff = pc.rm[r].r_eff;
       const double f_el = contact::Hertz::evaluate(g, sim.pair(p.material[i], p.material[j])).f_el;
       const double f_d = dot(pc.f[r], n) - f_el;

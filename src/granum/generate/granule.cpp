@@ -93,7 +93,7 @@ OverlapStats overlap_stats(const sim::Simulation& sim) {
   real_t sum = 0;
   for (std::size_t r = 0; r < pc.size(); ++r) {
     if (!pc.touching[r]) continue;
-    const real_t q = pc.overlap[r] /
+    const real_t q = sim.pair_overlap(r) /
                      std::min(p.radius[static_cast<std::size_t>(pc.i[r])], p.radius[static_cast<std::size_t>(pc.j[r])]);
     sum += q;
     o.max = std::max(o.max, q);

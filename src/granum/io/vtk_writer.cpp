@@ -354,7 +354,7 @@ std::string contacts_vtp(const sim::Simulation& sim, bool binary) {
     idb.push_back(p.id[j]);
     fn.push_back(std::fabs(f_n));
     ft.push_back(norm(pc.f[r] - f_n * n));
-    ov.push_back(pc.overlap[r]);
+    ov.push_back(sim.pair_overlap(r));
   }
   Doc d(binary);
   header(d, "PolyData");

@@ -49,7 +49,7 @@ ContactEnergy contact_energy(const sim::Simulation& sim) {
     if (!pc.touching[r]) continue;
     const auto i = static_cast<std::size_t>(pc.i[r]), j = static_cast<std::size_t>(pc.j[r]);
     contact::ContactGeometry g;
-    g.delta = pc.overlap[r];
+    g.delta = sim.pair_overlap(r);
     g.r_eff = pc.rm[r].r_eff;
     g.m_eff = pc.rm[r].m_eff;
     g.r_min = std::min(p.radius[i], p.radius[j]);

@@ -274,7 +274,6 @@ void Simulation::pair_forces() {
           pc_.f[r] = {};
           pc_.t_i[r] = {};
           pc_.t_j[r] = {};
-          pc_.overlap[r] = 0;
         }
         return;
       }
@@ -289,7 +288,6 @@ void Simulation::pair_forces() {
       pc_.f[r] = cf.f;
       pc_.t_i[r] = cf.t_i;
       pc_.t_j[r] = cf.t_j;
-      pc_.overlap[r] = g.delta;
       ratio = raise_overlap_ratio(ratio, g.delta, g.r_min);
     };
     const SimdPairLaw vec = cfg_.simd && simd_enabled() ? simd_law<Law>() : SimdPairLaw::none;
@@ -320,7 +318,6 @@ void Simulation::pair_forces() {
     rows.f = pc_.f.data();
     rows.t_i = pc_.t_i.data();
     rows.t_j = pc_.t_j.data();
-    rows.overlap = pc_.overlap.data();
     rows.touching = pc_.touching.data();
     rows.dt = dt;
     rows.dom = dom;

@@ -87,7 +87,8 @@ struct PairContacts {
   // only when a radius or mass does, which needs a rebuild anyway. Saves a division per row.
   std::vector<contact::EffectiveRadiusMass> rm;
   std::vector<Vec3> f, t_i, t_j;  // force on i [N], torques [N m]
-  std::vector<real_t> overlap;    // [m], 0 when apart
+  // The overlap is not stored: Simulation::pair_overlap(r) forms it from the positions, which the
+  // step leaves where its forces were evaluated (the same operations as the kernels: the same bits).
   std::vector<std::uint8_t> touching;
   // Gather lists: rows of slot s are refs[start[s] .. start[s+1]), each (row << 1 | is_j); 32-bit
   // (rebuild() checks that 2 rows fit).
@@ -103,7 +104,6 @@ struct PairContacts {
     f.assign(n, {});
     t_i.assign(n, {});
     t_j.assign(n, {});
-    overlap.assign(n, 0);
     touching.assign(n, 0);
   }
 };

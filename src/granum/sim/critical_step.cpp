@@ -42,7 +42,7 @@ CriticalStep Simulation::rows_critical_step() const {
   contact::dispatch(cfg_.law, [&]<class Law>() {
     using Normal = typename Law::normal_model;
     for (std::size_t r = 0; r < pc_.size(); ++r) {
-      if (!pc_.touching[r] || !(pc_.overlap[r] > 0)) continue;
+      if (!pc_.touching[r] || !(pair_overlap(r) > 0)) continue;
       const auto i = static_cast<std::size_t>(pc_.i[r]), j = static_cast<std::size_t>(pc_.j[r]);
       const Vec3 d = cfg_.domain.separation(p_.x[j], p_.x[i]);
       const real_t dist = norm(d);

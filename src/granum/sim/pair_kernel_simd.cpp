@@ -210,7 +210,6 @@ size_t PairRows(const PairKernelRows& a, size_t begin, size_t end, real_t& max_r
         a.f[r + k] = {};
         a.t_i[r + k] = {};
         a.t_j[r + k] = {};
-        a.overlap[r + k] = 0;
       }
       continue;
     }
@@ -268,7 +267,6 @@ size_t PairRows(const PairKernelRows& a, size_t begin, size_t end, real_t& max_r
     store_rows3(d, tio, a.t_i + r);
     store_rows3(d, tjo, a.t_j + r);
     store_rows3(d, xo, a.xi + r);
-    hn::StoreU(hn::IfThenElseZero(touch, delta), d, a.overlap + r);
     store_touching(d, touch, a.touching + r);
 
     // raise_overlap_ratio (contact_forces.cpp): the maximum of delta / min(R_i, R_j) over the

@@ -8,7 +8,7 @@
 // root round the same in a vector lane as in a scalar register, so every width gives the scalar
 // result bit for bit. The scalar branches become masks: both sides are computed and the row's
 // side is selected, except that a side no lane of the vector takes is skipped. Rows that do not
-// touch get exactly what the scalar loop leaves in them (zero force, torques, overlap and history).
+// touch get exactly what the scalar loop leaves in them (zero force, torques and history).
 //
 // Laws with a vector kernel: hertz normal, any damping (it only sets gamma), mindlin tangential,
 // cdt or no rolling: the `hertz_mindlin` preset and its variants. Other laws run the scalar loop.
@@ -50,7 +50,6 @@ struct PairKernelRows {
   Vec3* f = nullptr;
   Vec3* t_i = nullptr;
   Vec3* t_j = nullptr;
-  real_t* overlap = nullptr;
   std::uint8_t* touching = nullptr;
   real_t dt = 0;
   Domain dom;

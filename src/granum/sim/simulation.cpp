@@ -71,7 +71,6 @@ void Simulation::remove_particles(const std::vector<ident_t>& ids) {
     pc_.touching[r] = 0;
     pc_.hist.clear(r);
     pc_.f[r] = pc_.t_i[r] = pc_.t_j[r] = {};
-    pc_.overlap[r] = 0;
   }
   for (std::size_t r = 0; r < wc_.size(); ++r) {
     const index_t k = to[static_cast<std::size_t>(wc_.p[r])];
@@ -239,7 +238,8 @@ void Simulation::blow_up(const std::string& what) const {
   real_t worst = -1;
   std::size_t wr = 0;
   for (std::size_t r = 0; r < pc_.size(); ++r) {
-    const real_t ratio = pc_.overlap[r] / std::min(p_.radius[pc_.i[r]], p_.radius[pc_.j[r]]);
+    if (!pc_.touching[r]) continue;
+    const real_t ratio = pair_overlap(r) / std::min(p_.radius[pc_.i[r]], p_.radius[pc_.j[r]]);
     if (ratio > worst) {
       worst = ratio;
       wr = r;
@@ -255,7 +255,7 @@ void Simulation::blow_up(const std::string& what) const {
   if (worst > 0) {
     if (wr < pc_.size())
       s << "  largest overlap: grains " << p_.id[static_cast<std::size_t>(pc_.i[wr])] << " and "
-        << p_.id[static_cast<std::size_t>(pc_.j[wr])] << ", delta = " << pc_.overlap[wr] << " m = " << worst
+        << p_.id[static_cast<std::size_t>(pc_.j[wr])] << ", delta = " << pair_overlap(wr) << " m = " << worst
         << " of the smaller radius (limit max_overlap = " << cfg_.max_overlap << ")\n";
     else
       s << "  largest overlap: grain " << wc_.id[wr - pc_.size()] << " on wall '"

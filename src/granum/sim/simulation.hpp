@@ -116,6 +116,13 @@ class Simulation {
   CriticalStep critical_step();
   CriticalStep rows_critical_step() const;
 
+  // The overlap of pair row r at the current positions [m]: delta = R_i + R_j - |x_i - x_j|
+  // (contact::pair_geometry), 0 unless the row touches. After a step, the one its forces used.
+  real_t pair_overlap(std::size_t r) const {
+    if (!pc_.touching[r]) return 0;
+    const auto i = static_cast<std::size_t>(pc_.i[r]), j = static_cast<std::size_t>(pc_.j[r]);
+    return p_.radius[i] + p_.radius[j] - std::sqrt(norm2(cfg_.domain.separation(p_.x[j], p_.x[i])));
+  }
   const PairContacts& pair_contacts() const { return pc_; }
   PairContacts& pair_contacts() { return pc_; }
   const WallContacts& wall_contacts() const { return wc_; }
