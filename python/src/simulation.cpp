@@ -351,9 +351,10 @@ class Runner {
     std::vector<std::int64_t> id_i(pc.size()), id_j(pc.size());
     std::vector<index_t> rows;
     for (std::size_t k = 0; k < pc.size(); ++k) {
+      if (!pc.touching[k]) continue;  // (a row of a removed grain names slot 0, which may be gone)
       id_i[k] = ids[static_cast<std::size_t>(pc.i[k])];
       id_j[k] = ids[static_cast<std::size_t>(pc.j[k])];
-      if (pc.touching[k]) rows.push_back(static_cast<index_t>(k));
+      rows.push_back(static_cast<index_t>(k));
     }
     std::sort(rows.begin(), rows.end(), [&](index_t a, index_t b) {
       const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
