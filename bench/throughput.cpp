@@ -40,12 +40,18 @@ int main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   s.run(size == "500" ? 40000 : 4000);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const long peak_kb = rss_kb("VmHWM:");
+  const long peak_kb = rss_kb("VmHWM:"), end_kb = rss_kb("VmRSS:");
+  const auto rebuilds = static_cast<long long>(s.diagnostics().rebuilds);
+  // A rebuild that carries the touching rows' history (the first one had none): a long run's peak.
+  s.invalidate_neighbors();
+  s.run(10);
+  const long rebuild_kb = rss_kb("VmHWM:");
   std::printf(
       "case %s  N %.0f  threads %d  timed steps 4000  loop %.3f s  particle-steps/s %.3e  "
-      "contacts/particle %.2f  rebuilds %lld  peak RSS %.1f MB  (%.0f B/particle above start)\n",
+      "contacts/particle %.2f  rebuilds %lld  peak RSS %.1f MB  (%.0f B/particle above start; %.0f B at the end; "
+      "%.0f B after a rebuild with history)\n",
       size.c_str(), n, threads, secs, n * (size == "500" ? 40000 : 4000) / secs,
-      2.0 * static_cast<double>(s.contact_count()) / n, static_cast<long long>(s.diagnostics().rebuilds),
-      peak_kb / 1024.0, (peak_kb - base_kb) * 1024.0 / n);
+      2.0 * static_cast<double>(s.contact_count()) / n, rebuilds, peak_kb / 1024.0, (peak_kb - base_kb) * 1024.0 / n,
+      (end_kb - base_kb) * 1024.0 / n, (rebuild_kb - base_kb) * 1024.0 / n);
   return 0;
 }

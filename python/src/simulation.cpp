@@ -350,9 +350,10 @@ class Runner {
     const auto& ids = ready().sim().particles().id;
     std::vector<std::int64_t> id_i(pc.size()), id_j(pc.size());
     std::vector<index_t> rows;
+    const std::vector<index_t> row_i = pc.first_grains();
     for (std::size_t k = 0; k < pc.size(); ++k) {
-      if (!pc.touching[k]) continue;  // (a row of a removed grain names slot 0, which may be gone)
-      id_i[k] = ids[static_cast<std::size_t>(pc.i[k])];
+      if (!pc.touching[k]) continue;
+      id_i[k] = ids[static_cast<std::size_t>(row_i[k])];
       id_j[k] = ids[static_cast<std::size_t>(pc.j[k])];
       rows.push_back(static_cast<index_t>(k));
     }

@@ -150,10 +150,14 @@ radius = 1e-3
 // without `primaries` the count follows from the volume: N E[d^3] = (1 - phi) D^3 within a few grains.
 TEST(GranuleCase, ADistributionIsScaledToThePorosity) {
   const std::string dist = "diameter_distribution = { kind = \"uniform_number\", d_min = 1.6e-4, d_max = 2.4e-4 }";
+  // Porosity 0.44, inside the window this growth reaches with these sizes: at 0.45 one draw of six
+  // left more than 5 % of the primaries without a bond partner (an error), at 0.43 one draw of
+  // three jammed without friction above the target (an error). This test is about the sizes.
+  constexpr double phi = 0.44;
   for (const bool with_count : {true, false}) {
     SCOPED_TRACE(with_count ? "primaries = 300" : "no primaries");
     const fs::path dir = work(with_count ? "dist_n" : "dist_v");
-    const std::string src = "granule = { diameter = 2e-3, porosity = 0.45, " +
+    const std::string src = "granule = { diameter = 2e-3, porosity = 0.44, " +
                             std::string(with_count ? "primaries = 300, " : "") + dist + " }";
     const CaseConfig c = parse_case(case_text(src), (dir / "d.toml").string(), {});
     const BuiltCase b = build_case(c);

@@ -75,9 +75,10 @@ TEST(ContactRows, RemovingGrainsKeepsTheOtherPairsHistory) {
   }
   const auto& p = s.particles();
   const auto& pc = s.pair_contacts();
+  const std::vector<index_t> row_i = pc.first_grains();
   for (std::size_t r = 0; r < pc.size(); ++r) {
     if (!pc.touching[r]) continue;
-    const auto i = static_cast<std::size_t>(pc.i[r]), j = static_cast<std::size_t>(pc.j[r]);
+    const auto i = static_cast<std::size_t>(row_i[r]), j = static_cast<std::size_t>(pc.j[r]);
     ASSERT_LT(i, p.size());
     ASSERT_LT(j, p.size());
     EXPECT_LT(norm(p.x[i] - p.x[j]), p.radius[i] + p.radius[j]);  // the same grains as before
@@ -86,10 +87,10 @@ TEST(ContactRows, RemovingGrainsKeepsTheOtherPairsHistory) {
   // The next step rebuilds the rows: still the survivors' pairs, each overlapping.
   s.step();
   for (const auto& [k, h] : history(s)) EXPECT_FALSE(gone.count(k.first) || gone.count(k.second));
+  const std::vector<index_t> row_i2 = s.pair_contacts().first_grains();
   for (std::size_t r = 0; r < s.pair_contacts().size(); ++r) {
     if (!s.pair_contacts().touching[r]) continue;
-    const auto i = static_cast<std::size_t>(s.pair_contacts().i[r]),
-               j = static_cast<std::size_t>(s.pair_contacts().j[r]);
+    const auto i = static_cast<std::size_t>(row_i2[r]), j = static_cast<std::size_t>(s.pair_contacts().j[r]);
     EXPECT_LT(norm(p.x[i] - p.x[j]), p.radius[i] + p.radius[j]);
   }
 }

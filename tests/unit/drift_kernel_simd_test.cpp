@@ -3,7 +3,8 @@
 // runs. The grains are random and drawn so that every branch the kernel turns into a mask is
 // taken by some and not by others: grains that do not spin (q kept), slow spins (rotate_by's
 // series), fast spins (its trigonometric branch: the vector falls back to rotate_by), grains
-// leaving the box through the low and the high periodic face, displacements across the seam.
+// leaving the box through the low and the high periodic face, displacements across the seam;
+// the positions at the rebuild as doubles and as floats about a reference point.
 #include <gtest/gtest.h>
 
 #include <hwy/targets.h>
@@ -19,6 +20,8 @@ namespace {
 
 struct Grains {
   std::vector<Vec3> v, w, x, f, t, x0;
+  std::vector<sim::Vec3f> x0f;  // x0 - ref as floats (Simulation::keep_positions)
+  Vec3 ref{0.004, 0.006, 0.02};
   std::vector<Quat> q;
   std::vector<real_t> inv_m, inv_i;
   Domain dom;
@@ -39,6 +42,8 @@ Grains random_grains(std::size_t n) {
     Vec3 x0 = x - Vec3{rng.uniform(-1e-4, 1e-4), rng.uniform(-1e-4, 1e-4), rng.uniform(-1e-4, 1e-4)};
     if (kind == 3) x0.x += 0.01 - 2e-5;  // the rebuild saw it on the other side of the seam
     g.x0.push_back(x0);
+    const Vec3 u = x0 - g.ref;
+    g.x0f.push_back({static_cast<float>(u.x), static_cast<float>(u.y), static_cast<float>(u.z)});
     g.v.push_back({kind == 1 ? 1.0 : rng.uniform(-1, 1), kind == 2 ? -1.0 : rng.uniform(-1, 1), rng.uniform(-1, 1)});
     const real_t ws = kind == 4 ? 0 : (kind == 5 ? 5e4 : 50);  // none, fast (half angle > 1e-3 rad), slow
     g.w.push_back({rng.uniform(-ws, ws), rng.uniform(-ws, ws), rng.uniform(-ws, ws)});
@@ -54,25 +59,32 @@ Grains random_grains(std::size_t n) {
 }
 
 // Simulation::first_half for one grain.
-void scalar_grain(Grains& g, std::size_t k, real_t dt, real_t& m2) {
+void scalar_grain(Grains& g, std::size_t k, real_t dt, real_t& m2, bool as_float) {
   const real_t h = 0.5 * dt;
   g.v[k] += (h * g.inv_m[k]) * g.f[k];
   g.w[k] += (h * g.inv_i[k]) * g.t[k];
   g.x[k] += dt * g.v[k];
   g.q[k] = rotate_by(g.q[k], g.w[k], dt);
   g.dom.wrap(g.x[k]);
-  m2 = std::max(m2, norm2(g.dom.separation(g.x0[k], g.x[k])));
+  const sim::Vec3f& f = g.x0f[k];
+  const Vec3 x0 = as_float ? Vec3{g.ref.x + static_cast<real_t>(f.x), g.ref.y + static_cast<real_t>(f.y),
+                                  g.ref.z + static_cast<real_t>(f.z)}
+                           : g.x0[k];
+  m2 = std::max(m2, norm2(g.dom.separation(x0, g.x[k])));
 }
 
-TEST(DriftKernelSimd, IsBitwiseTheScalarLoopOnEveryTarget) {
+class DriftKernelSimd : public ::testing::TestWithParam<bool> {};
+
+TEST_P(DriftKernelSimd, IsBitwiseTheScalarLoopOnEveryTarget) {
   constexpr std::size_t n = 3003;
   constexpr real_t dt = 1e-6;
+  const bool as_float = GetParam();
   for (std::int64_t target : hwy::SupportedAndGeneratedTargets()) {
     hwy::SetSupportedTargetsForTest(target);
     Grains ref = random_grains(n), vec = random_grains(n);
     real_t m_ref = 0, m_vec = 0;
     for (int step = 0; step < 3; ++step) {
-      for (std::size_t k = 0; k < n; ++k) scalar_grain(ref, k, dt, m_ref);
+      for (std::size_t k = 0; k < n; ++k) scalar_grain(ref, k, dt, m_ref, as_float);
       sim::DriftRows a;
       a.v = vec.v.data();
       a.omega = vec.w.data();
@@ -82,12 +94,14 @@ TEST(DriftKernelSimd, IsBitwiseTheScalarLoopOnEveryTarget) {
       a.torque = vec.t.data();
       a.inv_mass = vec.inv_m.data();
       a.inv_inertia = vec.inv_i.data();
-      a.x_at_rebuild = vec.x0.data();
+      a.x_at_rebuild = as_float ? nullptr : vec.x0.data();
+      a.x_at_rebuild_f = as_float ? vec.x0f.data() : nullptr;
+      a.x_ref = vec.ref;
       a.dt = dt;
       a.dom = vec.dom;
       std::size_t k = sim::drift_kernel_simd(a, 0, n, m_vec);
       ASSERT_GT(k, n - 64) << hwy::TargetName(target);
-      for (; k < n; ++k) scalar_grain(vec, k, dt, m_vec);
+      for (; k < n; ++k) scalar_grain(vec, k, dt, m_vec, as_float);
     }
     int differ = 0, wrapped = 0;
     for (std::size_t k = 0; k < n; ++k) {
@@ -101,10 +115,33 @@ TEST(DriftKernelSimd, IsBitwiseTheScalarLoopOnEveryTarget) {
     EXPECT_EQ(std::memcmp(&m_ref, &m_vec, sizeof(real_t)), 0) << hwy::TargetName(target);
     EXPECT_GT(wrapped, 100);  // the high-face grains did wrap
     EXPECT_LT(m_ref, 1e-6);   // across the seam the displacement is the short one
-    std::printf("[simd] first half on %s: %zu grains, %d wrapped, bitwise equal to the scalar loop\n",
-                hwy::TargetName(target), n, wrapped);
+    // The true largest displacement (from the doubles) is within the floats' error of the one the
+    // floats give: |x - x0| <= |x - x0~| + |x0~ - x0|.
+    real_t true_m2 = 0, err = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      true_m2 = std::max(true_m2, norm2(ref.dom.separation(ref.x0[k], ref.x[k])));
+      const sim::Vec3f& f = ref.x0f[k];
+      const Vec3 back{ref.ref.x + static_cast<real_t>(f.x), ref.ref.y + static_cast<real_t>(f.y),
+                      ref.ref.z + static_cast<real_t>(f.z)};
+      err = std::max(err, norm(back - ref.x0[k]));
+    }
+    if (as_float) {
+      EXPECT_GT(err, 0);
+      EXPECT_LT(err, 1.9e-9);  // 2^-24 of the at most 0.031 m to the reference
+      EXPECT_LE(std::sqrt(true_m2), std::sqrt(m_ref) + err);
+      EXPECT_GE(std::sqrt(true_m2), std::sqrt(m_ref) - err);
+    } else {
+      EXPECT_EQ(true_m2, m_ref);
+    }
+    std::printf(
+        "[simd] first half on %s (%s positions at the rebuild): %zu grains, %d wrapped, bitwise equal to "
+        "the scalar loop\n",
+        hwy::TargetName(target), as_float ? "float" : "double", n, wrapped);
   }
   hwy::SetSupportedTargetsForTest(0);
 }
+
+INSTANTIATE_TEST_SUITE_P(Positions, DriftKernelSimd, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& i) { return i.param ? "Float" : "Double"; });
 
 }  // namespace

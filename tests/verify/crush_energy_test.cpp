@@ -56,14 +56,15 @@ Balance compress(real_t speed, real_t travel) {
     }
     auto v_half = [&](std::size_t k) { return p.v[k] - (0.5 * dt * p.inv_mass[k]) * p.force[k]; };
     const auto& pc = sim.pair_contacts();
+    const std::vector<index_t> row_i = pc.first_grains();
     for (std::size_t r = 0; r < pc.size(); ++r) {
       if (!pc.touching[r]) continue;
-      const auto i = static_cast<std::size_t>(pc.i[r]), j = static_cast<std::size_t>(pc.j[r]);
+      const auto i = static_cast<std::size_t>(row_i[r]), j = static_cast<std::size_t>(pc.j[r]);
       const Vec3 d = p.x[i] - p.x[j];
       const Vec3 n = d / norm(d);
       contact::ContactGeometry g;
       g.delta = sim.pair_overlap(r);
-      g.r_eff = pc.rm[r].r_eff;
+      g.r_eff = contact::effective_radius_mass(p.radius[i], p.radius[j], p.mass[i], p.mass[j]).r_eff;
       const double f_el = contact::Hertz::evaluate(g, sim.pair(p.material[i], p.material[j])).f_el;
       const double f_d = dot(pc.f[r], n) - f_el;
       out.dissipated -= f_d * dot(v_half(i) - v_half(j), n) * dt;

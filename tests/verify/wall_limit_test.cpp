@@ -34,7 +34,7 @@ void peaks(sim::Simulation& s, Run& out) {
     const auto& pc = s.pair_contacts();
     for (std::size_t q = 0; q < pc.size(); ++q)
       if (pc.touching[q]) {
-        f = s.particles().id[static_cast<std::size_t>(pc.i[q])] == 0 ? pc.f[q] : -pc.f[q];
+        f = s.particles().id[static_cast<std::size_t>(pc.i_of(q))] == 0 ? pc.f[q] : -pc.f[q];
         touching = true;
       }
     const auto& wc = s.wall_contacts();

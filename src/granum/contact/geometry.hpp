@@ -63,8 +63,9 @@ struct NormalResult {
   real_t a;     // Hertz contact radius sqrt(R* delta) [m], shared with Mindlin
 };
 
-// R* and m* of a pair with one division: 1/((R_i + R_j)(m_i + m_j)) serves both. They do not
-// change between neighbour rebuilds, so the contact rows keep them (sim/contact_table.hpp).
+// R* and m* of a pair with one division: 1/((R_i + R_j)(m_i + m_j)) serves both. Formed at each
+// evaluation: storing them per contact row (16 bytes) cost more in memory traffic than the
+// division saves.
 struct EffectiveRadiusMass {
   real_t r_eff, m_eff;
 };

@@ -91,10 +91,11 @@ OverlapStats overlap_stats(const sim::Simulation& sim) {
   const auto& wc = sim.wall_contacts();
   const auto& p = sim.particles();
   real_t sum = 0;
+  const std::vector<index_t> row_i = pc.first_grains();
   for (std::size_t r = 0; r < pc.size(); ++r) {
     if (!pc.touching[r]) continue;
-    const real_t q = sim.pair_overlap(r) /
-                     std::min(p.radius[static_cast<std::size_t>(pc.i[r])], p.radius[static_cast<std::size_t>(pc.j[r])]);
+    const real_t q = sim.pair_overlap(r, row_i[r]) / std::min(p.radius[static_cast<std::size_t>(row_i[r])],
+                                                              p.radius[static_cast<std::size_t>(pc.j[r])]);
     sum += q;
     o.max = std::max(o.max, q);
     ++o.n;

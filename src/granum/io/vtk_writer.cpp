@@ -328,17 +328,18 @@ std::string contacts_vtp(const sim::Simulation& sim, bool binary) {
   const Domain& dom = sim.config().domain;
   // Touching rows in (id_i, id_j) order.
   std::vector<std::size_t> rows;
+  const std::vector<index_t> row_i = pc.first_grains();
   for (std::size_t r = 0; r < pc.size(); ++r)
     if (pc.touching[r]) rows.push_back(r);
   std::sort(rows.begin(), rows.end(), [&](std::size_t a, std::size_t b) {
-    const ident_t ia = p.id[static_cast<std::size_t>(pc.i[a])], ib = p.id[static_cast<std::size_t>(pc.i[b])];
+    const ident_t ia = p.id[static_cast<std::size_t>(row_i[a])], ib = p.id[static_cast<std::size_t>(row_i[b])];
     return ia != ib ? ia < ib : p.id[static_cast<std::size_t>(pc.j[a])] < p.id[static_cast<std::size_t>(pc.j[b])];
   });
   std::vector<Vec3> pts;
   std::vector<std::int64_t> conn, offs, ida, idb;
   std::vector<double> fn, ft, ov;
   for (std::size_t r : rows) {
-    const auto i = static_cast<std::size_t>(pc.i[r]), j = static_cast<std::size_t>(pc.j[r]);
+    const auto i = static_cast<std::size_t>(row_i[r]), j = static_cast<std::size_t>(pc.j[r]);
     const Vec3 d = dom.separation(p.x[j], p.x[i]);  // x_i - x_j, minimum image
     const real_t len = norm(d);
     const Vec3 n = len > 0 ? d / len : Vec3{};

@@ -45,13 +45,15 @@ ContactEnergy contact_energy(const sim::Simulation& sim) {
   const auto& wc = sim.wall_contacts();
   // (key, key, normal, tangential), summed in key order
   std::vector<std::tuple<ident_t, ident_t, double, double>> rows;
+  const std::vector<index_t> row_i = pc.first_grains();
   for (std::size_t r = 0; r < pc.size(); ++r) {
     if (!pc.touching[r]) continue;
-    const auto i = static_cast<std::size_t>(pc.i[r]), j = static_cast<std::size_t>(pc.j[r]);
+    const auto i = static_cast<std::size_t>(row_i[r]), j = static_cast<std::size_t>(pc.j[r]);
     contact::ContactGeometry g;
-    g.delta = sim.pair_overlap(r);
-    g.r_eff = pc.rm[r].r_eff;
-    g.m_eff = pc.rm[r].m_eff;
+    g.delta = sim.pair_overlap(r, row_i[r]);
+    const auto rm = contact::effective_radius_mass(p.radius[i], p.radius[j], p.mass[i], p.mass[j]);
+    g.r_eff = rm.r_eff;
+    g.m_eff = rm.m_eff;
     g.r_min = std::min(p.radius[i], p.radius[j]);
     g.length = p.radius[i] + p.radius[j];
     const auto [u_n, u_t] = row_energy(law, g, sim.pair(p.material[i], p.material[j]), pc.hist.get(r));

@@ -7,7 +7,7 @@ WallLoad wall_load(const sim::Simulation& s, int wall) {
   const auto& wc = s.wall_contacts();
   const auto& p = s.particles();
   const auto& w = s.walls()[static_cast<std::size_t>(wall)];
-  for (std::int64_t ref : wc.by_wall_id) {
+  for (std::int32_t ref : wc.by_wall_id) {
     const auto r = static_cast<std::size_t>(ref);
     if (wc.w[r] != wall || !wc.touching[r]) continue;
     const auto k = static_cast<std::size_t>(wc.p[r]);

@@ -181,11 +181,13 @@ void CellList::build(const state::ParticleStore& p, const Domain& d, real_t skin
     else
       grains(0, 0, n);
   }
-  // Scratch of this build only: freed, so that it does not sit beside the contact rows (16 bytes
-  // a grain; the next build allocates it again).
+  // Scratch of this build only, the cells included: freed, so that it does not sit beside the
+  // contact rows (about 26 bytes a grain; the next build allocates it again).
   std::vector<int>().swap(count_);
   std::vector<std::int64_t>().swap(offset_);
   std::vector<int>().swap(cell_of_particle_);
+  std::vector<int>().swap(cell_items_);
+  std::vector<int>().swap(cell_start_);
 }
 
 std::vector<std::pair<ident_t, ident_t>> brute_force_pairs(const state::ParticleStore& p, const Domain& d,

@@ -32,7 +32,7 @@ class CellList {
   // Slots sorted by cell (then id), for reordering the store for locality.
   std::vector<index_t> cell_order(const state::ParticleStore& p, const Domain& d, real_t skin);
 
-  int cells() const { return static_cast<int>(cell_start_.size()) - 1; }
+  int cells() const { return nc_[0] * nc_[1] * nc_[2]; }       // of the last build
   void set_parallel_min(std::size_t n) { parallel_min_ = n; }  // see SimulationConfig::parallel_min
   void set_team(Team* t) { team_ = t; }                        // the threads of build(); none: the caller's alone
 

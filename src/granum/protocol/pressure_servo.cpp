@@ -12,7 +12,7 @@ WallStiffness wall_contact_stiffness(const sim::Simulation& s, int wall) {
   const auto& p = s.particles();
   const auto& w = s.walls()[static_cast<std::size_t>(wall)];
   WallStiffness out;
-  for (std::int64_t ref : wc.by_wall_id) {
+  for (std::int32_t ref : wc.by_wall_id) {
     const auto r = static_cast<std::size_t>(ref);
     if (wc.w[r] != wall || !wc.touching[r]) continue;
     const auto slot = static_cast<std::size_t>(wc.p[r]);

@@ -6,6 +6,9 @@
 #include <limits>
 #include <stdexcept>
 #include <type_traits>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "granum/integrate/velocity_verlet.hpp"
 #include "granum/sim/pair_kernel_simd.hpp"
@@ -79,14 +82,21 @@ void Simulation::rebuild() {
     for (auto t : wc_.touching) touching_w += t;
     old.reserve(touching);
     old_w.reserve(touching_w);
-    for (std::size_t r = 0; r < pc_.size(); ++r)
-      if (pc_.touching[r])
-        old.push_back({p_.id[static_cast<std::size_t>(pc_.i[r])], p_.id[static_cast<std::size_t>(pc_.j[r])], r});
+    for (std::size_t k = 0; k + 1 < pc_.first.size(); ++k)
+      for (auto r = static_cast<std::size_t>(pc_.first[k]); r < static_cast<std::size_t>(pc_.first[k + 1]); ++r)
+        if (pc_.touching[r]) old.push_back({p_.id[k], p_.id[static_cast<std::size_t>(pc_.j[r])], r});
     for (std::size_t r = 0; r < wc_.size(); ++r)
       if (wc_.touching[r]) old_w.push_back({wc_.id[r], wc_.w[r], r});
     old_h.swap(pc_.hist);  // pc_.hist is left empty
     old_wh.swap(wc_.hist);
   }
+  // The rest of the old rows is dead (the next pair_forces() writes every row): freed before the
+  // neighbour search, so that the new rows take the place of the old ones, not more.
+  std::vector<index_t>().swap(pc_.j);
+  std::vector<Vec3>().swap(pc_.f);
+  std::vector<Vec3>().swap(pc_.t_j);
+  std::vector<std::uint8_t>().swap(pc_.touching);
+  std::vector<std::int32_t>().swap(pc_.refs);
   std::sort(old.begin(), old.end(),
             [](const PairKey& x, const PairKey& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
   std::sort(old_w.begin(), old_w.end(),
@@ -95,96 +105,98 @@ void Simulation::rebuild() {
   if (cfg_.reorder_every > 0 && diag_.rebuilds % cfg_.reorder_every == 0 && n > 0)
     p_.permute(cells_.cell_order(p_, cfg_.domain, skin_));
 
+  // The candidate pairs become the rows' slots: no second copy of the list is kept; their first
+  // slots (row_i) only until the row lists are made.
+  std::vector<index_t> row_i;
   {
-    // The candidate pairs become the rows' slots: no second copy of the list is kept.
     neighbor::PairList candidates;
     cells_.build(p_, cfg_.domain, skin_, candidates);
-    pc_.i = std::move(candidates.i);
+    row_i = std::move(candidates.i);
     pc_.j = std::move(candidates.j);
   }
-  const std::size_t m = pc_.i.size();
-  // The gather lists hold row << 1 | is_j and their offsets in 32 bits.
-  if (m > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max() / 2))
+  const std::size_t m = row_i.size();
+  // The row lists hold rows and their offsets in 32 bits.
+  if (m > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
     throw std::runtime_error("too many contact candidates (" + std::to_string(m) + ") for one process");
-  pc_.resize(m);
-  team_->for_shares(m, loop_min(), [&](int, std::size_t lo, std::size_t hi) {
-    for (std::size_t r = lo; r < hi; ++r) {
-      const index_t i = pc_.i[r], j = pc_.j[r];
-      const ident_t id_i = p_.id[static_cast<std::size_t>(i)], id_j = p_.id[static_cast<std::size_t>(j)];
-      pc_.rm[r] =
-          contact::effective_radius_mass(p_.radius[static_cast<std::size_t>(i)], p_.radius[static_cast<std::size_t>(j)],
-                                         p_.mass[static_cast<std::size_t>(i)], p_.mass[static_cast<std::size_t>(j)]);
-      auto it = std::lower_bound(old.begin(), old.end(), std::pair{id_i, id_j},
-                                 [](const PairKey& k, const std::pair<ident_t, ident_t>& v) {
-                                   return k.a != v.first ? k.a < v.first : k.b < v.second;
-                                 });
-      // A carried row was touching at the last evaluation: mark it so, so that pair_forces() clears
-      // its history if the pair has separated since (else a stale history would wait in the row
-      // until the pair touched again, and the result would depend on the rebuild timing).
-      if (it != old.end() && it->a == id_i && it->b == id_j) {
-        pc_.hist.set(r, old_h.get(it->h));
-        pc_.touching[r] = 1;
+  // Rows by first grain (the candidates come grouped so); then the first slots are dropped, before
+  // the rows are made.
+  pc_.first.assign(n + 1, 0);
+  for (std::size_t r = 0; r < m; ++r) {
+    if (r > 0 && row_i[r] < row_i[r - 1])
+      throw std::logic_error("rebuild: candidate pairs not grouped by their first grain");
+    ++pc_.first[static_cast<std::size_t>(row_i[r]) + 1];
+  }
+  for (std::size_t k = 0; k < n; ++k) pc_.first[k + 1] += pc_.first[k];
+  std::vector<index_t>().swap(row_i);
+  pc_.hist.resize(m);  // the forces after the old history is freed
+  pc_.touching.assign(m, 0);
+  team_->for_shares(n, loop_min(), [&](int, std::size_t lo, std::size_t hi) {
+    for (std::size_t i = lo; i < hi; ++i)
+      for (auto r = static_cast<std::size_t>(pc_.first[i]); r < static_cast<std::size_t>(pc_.first[i + 1]); ++r) {
+        const ident_t id_i = p_.id[i], id_j = p_.id[static_cast<std::size_t>(pc_.j[r])];
+        auto it = std::lower_bound(old.begin(), old.end(), std::pair{id_i, id_j},
+                                   [](const PairKey& k, const std::pair<ident_t, ident_t>& v) {
+                                     return k.a != v.first ? k.a < v.first : k.b < v.second;
+                                   });
+        // A carried row was touching at the last evaluation: mark it so, so that pair_forces()
+        // clears its history if the pair has separated since (else a stale history would wait in
+        // the row until the pair touched again, and the result would depend on the rebuild timing).
+        if (it != old.end() && it->a == id_i && it->b == id_j) {
+          pc_.hist.set(r, old_h.get(it->h));
+          pc_.touching[r] = 1;
+        }
       }
-    }
   });
 
-  old_h = pc_.hist.layout();  // free the old history before the gather lists are built
+  old_h = pc_.hist.layout();  // free the old history before the forces and gather lists are made
   std::vector<PairKey>().swap(old);
+  pc_.f.assign(m, {});
+  pc_.t_j.assign(m, {});
 
-  // Gather lists, each sorted by partner id.
+  // The gather lists of the rows where a grain is second, each in order of the partner's id: the
+  // first grains' rows are appended in that order.
   pc_.start.assign(n + 1, 0);
-  for (std::size_t r = 0; r < m; ++r) {
-    ++pc_.start[static_cast<std::size_t>(pc_.i[r]) + 1];
-    ++pc_.start[static_cast<std::size_t>(pc_.j[r]) + 1];
-  }
+  for (std::size_t r = 0; r < m; ++r) ++pc_.start[static_cast<std::size_t>(pc_.j[r]) + 1];
   for (std::size_t k = 0; k < n; ++k) pc_.start[k + 1] += pc_.start[k];
-  pc_.refs.resize(2 * m);
+  pc_.refs.resize(m);
   {
     std::vector<std::int32_t> fill(pc_.start.begin(), pc_.start.end() - 1);
-    for (std::size_t r = 0; r < m; ++r) {
-      pc_.refs[static_cast<std::size_t>(fill[static_cast<std::size_t>(pc_.i[r])]++)] =
-          static_cast<std::int32_t>(r << 1);
-      pc_.refs[static_cast<std::size_t>(fill[static_cast<std::size_t>(pc_.j[r])]++)] =
-          static_cast<std::int32_t>((r << 1) | 1);
+    for (const index_t slot : p_.by_id()) {
+      const auto i = static_cast<std::size_t>(slot);
+      for (auto r = static_cast<std::size_t>(pc_.first[i]); r < static_cast<std::size_t>(pc_.first[i + 1]); ++r)
+        pc_.refs[static_cast<std::size_t>(fill[static_cast<std::size_t>(pc_.j[r])]++)] = static_cast<std::int32_t>(r);
     }
   }
-  team_->for_shares(n, loop_min(), [&](int, std::size_t lo, std::size_t hi) {
-    for (std::size_t k = lo; k < hi; ++k) {
-      auto partner = [&](std::int32_t ref) {
-        const std::size_t r = static_cast<std::size_t>(ref >> 1);
-        return p_.id[static_cast<std::size_t>((ref & 1) ? pc_.i[r] : pc_.j[r])];
-      };
-      std::sort(pc_.refs.begin() + pc_.start[k], pc_.refs.begin() + pc_.start[k + 1],
-                [&](std::int32_t a, std::int32_t b) { return partner(a) < partner(b); });
-    }
-  });
 
   // Wall rows: every (grain, wall) within the skin, per grain in wall order.
   const std::size_t nw = walls_.size();
+  // Two passes, counting and filling; the gaps are formed twice instead of kept (no scratch beside
+  // the rows).
   wc_.start.assign(n + 1, 0);
-  std::vector<std::uint64_t> mask(n, 0);  // up to 64 walls per grain row block
+  auto near = [&](std::size_t k, std::size_t w) {
+    Vec3 nrm;
+    return walls_[w].gap(p_.x[k], p_.radius[k], nrm) < skin_;
+  };
   team_->for_shares(n, loop_min(), [&](int, std::size_t lo, std::size_t hi) {
     for (std::size_t k = lo; k < hi; ++k) {
-      std::uint64_t bits = 0;
       int cnt = 0;
-      for (std::size_t w = 0; w < nw && w < 64; ++w) {
-        Vec3 nrm;
-        if (walls_[w].gap(p_.x[k], p_.radius[k], nrm) < skin_) {
-          bits |= (1ULL << w);
-          ++cnt;
-        }
-      }
-      mask[k] = bits;
+      for (std::size_t w = 0; w < nw && w < 64; ++w) cnt += near(k, w);
       wc_.start[k + 1] = cnt;
     }
   });
-  for (std::size_t k = 0; k < n; ++k) wc_.start[k + 1] += wc_.start[k];
+  std::int64_t wall_rows = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    wall_rows += wc_.start[k + 1];
+    if (wall_rows > std::numeric_limits<std::int32_t>::max())
+      throw std::runtime_error("too many grain-wall candidates (" + std::to_string(wall_rows) + ") for one process");
+    wc_.start[k + 1] += wc_.start[k];
+  }
   wc_.resize(static_cast<std::size_t>(wc_.start[n]));
   team_->for_shares(n, loop_min(), [&](int, std::size_t lo, std::size_t hi) {
     for (std::size_t k = lo; k < hi; ++k) {
       std::size_t r = static_cast<std::size_t>(wc_.start[k]);
       for (std::size_t w = 0; w < nw && w < 64; ++w) {
-        if (!(mask[k] & (1ULL << w))) continue;
+        if (!near(k, w)) continue;
         wc_.p[r] = static_cast<index_t>(k);
         wc_.w[r] = static_cast<int>(w);
         wc_.id[r] = p_.id[k];
@@ -201,8 +213,8 @@ void Simulation::rebuild() {
     }
   });
   wc_.by_wall_id.resize(wc_.size());
-  for (std::size_t r = 0; r < wc_.size(); ++r) wc_.by_wall_id[r] = static_cast<std::int64_t>(r);
-  std::sort(wc_.by_wall_id.begin(), wc_.by_wall_id.end(), [&](std::int64_t a, std::int64_t b) {
+  for (std::size_t r = 0; r < wc_.size(); ++r) wc_.by_wall_id[r] = static_cast<std::int32_t>(r);
+  std::sort(wc_.by_wall_id.begin(), wc_.by_wall_id.end(), [&](std::int32_t a, std::int32_t b) {
     const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
     return wc_.w[ua] != wc_.w[ub] ? wc_.w[ua] < wc_.w[ub] : wc_.id[ua] < wc_.id[ub];
   });
@@ -210,13 +222,51 @@ void Simulation::rebuild() {
   uniform_material_ = n > 0 ? p_.material[0] : -1;
   for (std::size_t k = 1; k < n && uniform_material_ >= 0; ++k)
     if (p_.material[k] != uniform_material_) uniform_material_ = -1;
-  x_at_rebuild_.assign(p_.x.begin(), p_.x.begin() + static_cast<std::ptrdiff_t>(n));
+  keep_positions();
   wall_at_rebuild_.resize(nw);
   for (std::size_t w = 0; w < nw; ++w) wall_at_rebuild_[w] = walls_[w].displacement;
   resolve_bonds();  // slots changed with the reorder; bond rows are kept by id key
   split_shares();
   need_rebuild_ = false;
   ++diag_.rebuilds;
+#if defined(__GLIBC__)
+  // The rebuild's scratch (the reorder's copies, the old history and keys, the first slots) was
+  // freed; glibc keeps freed blocks below its raised mmap threshold in the heap, resident. Hand the
+  // free pages back: 19 bytes a grain of the 100k benchmark's peak.
+  malloc_trim(0);
+#endif
+}
+
+// The positions for the displacement test, as floats about the middle of the grains' box where
+// their rounding error is small against the skin (any lab cell in metres: a 1 m cell loses
+// 3e-8 m), else as doubles.
+void Simulation::keep_positions() {
+  const std::size_t n = p_.n_owned();
+  Vec3 lo{0, 0, 0}, hi{0, 0, 0};
+  for (std::size_t k = 0; k < n; ++k)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = k ? std::min(lo[a], p_.x[k][a]) : p_.x[k][a];
+      hi[a] = k ? std::max(hi[a], p_.x[k][a]) : p_.x[k][a];
+    }
+  x_ref_ = 0.5 * (lo + hi);
+  x_at_rebuild_f_.resize(n);
+  real_t err = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3 u = p_.x[k] - x_ref_;
+    const Vec3f f{static_cast<float>(u.x), static_cast<float>(u.y), static_cast<float>(u.z)};
+    x_at_rebuild_f_[k] = f;
+    const Vec3 back{x_ref_.x + static_cast<real_t>(f.x), x_ref_.y + static_cast<real_t>(f.y),
+                    x_ref_.z + static_cast<real_t>(f.z)};
+    err = std::max(err, norm(cfg_.domain.separation(back, p_.x[k])));
+  }
+  if (err <= skin_ / 32) {  // also false for a NaN
+    x_ref_error_ = err;
+    std::vector<Vec3>().swap(x_at_rebuild_);
+  } else {
+    std::vector<Vec3f>().swap(x_at_rebuild_f_);
+    x_ref_error_ = 0;
+    x_at_rebuild_.assign(p_.x.begin(), p_.x.begin() + static_cast<std::ptrdiff_t>(n));
+  }
 }
 
 void Simulation::split_shares() {
@@ -228,9 +278,10 @@ void Simulation::split_shares() {
   // had at the last evaluation (a touching row costs several times a separated one). A pour has
   // its contacts at the bottom: shares of equal grain counts would leave one thread idle.
   if (parts > 1) {
-    std::vector<std::size_t> rows_of(n, 0);
-    for (const index_t i : pc_.i) ++rows_of[static_cast<std::size_t>(i)];
-    auto cost = [&](std::size_t k) { return 8 + 4 * rows_of[k] + 16 * static_cast<std::size_t>(p_.contacts[k]); };
+    auto cost = [&](std::size_t k) {
+      const auto rows = static_cast<std::size_t>(pc_.first[k + 1] - pc_.first[k]);
+      return 8 + 4 * rows + 16 * static_cast<std::size_t>(p_.contacts[k]);
+    };
     std::size_t total = 0;
     for (std::size_t k = 0; k < n; ++k) total += cost(k);
     std::size_t sum = 0;
@@ -241,12 +292,9 @@ void Simulation::split_shares() {
       sum += cost(k);
     }
   }
-  pair_at_.resize(static_cast<std::size_t>(parts) + 1);
   wall_at_.resize(static_cast<std::size_t>(parts) + 1);
   for (std::size_t t = 0; t <= static_cast<std::size_t>(parts); ++t) {
     const std::size_t g = grain_at_[t];
-    pair_at_[t] =
-        static_cast<std::size_t>(std::lower_bound(pc_.i.begin(), pc_.i.end(), static_cast<index_t>(g)) - pc_.i.begin());
     wall_at_[t] = static_cast<std::size_t>(wc_.start[g]);
   }
 }
@@ -256,14 +304,20 @@ const char* Simulation::pair_kernel() const {
   return cfg_.simd && simd_enabled() && vec != SimdPairLaw::none ? simd_target() : "scalar";
 }
 
+// Rows are evaluated per grain share, a chunk of rows at a time, and each chunk's rows are at once
+// summed into the totals of their first grains (gravity, then the rows in order: partners of
+// higher id, ascending), while the torques on i are still in the cache; the gather adds the rest.
 void Simulation::pair_forces() {
   const int nm = materials_.size();
   const real_t dt = cfg_.dt;
   const Domain dom = cfg_.domain;
+  const Vec3 grav = cfg_.gravity;
+  const std::size_t n = p_.n_owned();
+  constexpr std::size_t kChunk = 256;  // rows whose first slots and torques on i wait in buffers (7 KB)
   real_t max_ratio = 0;
   contact::dispatch(cfg_.law, [&]<class Law>() {
-    auto row = [&](std::size_t r, real_t & ratio) __attribute__((always_inline)) {
-      const auto i = static_cast<std::size_t>(pc_.i[r]), j = static_cast<std::size_t>(pc_.j[r]);
+    auto row = [&](std::size_t r, std::size_t i, Vec3 & t_i, real_t & ratio) __attribute__((always_inline)) {
+      const auto j = static_cast<std::size_t>(pc_.j[r]);
       const Vec3 d = dom.separation(p_.x[j], p_.x[i]);  // x_i - x_j
       const real_t dist2 = norm2(d);
       const real_t rs = p_.radius[i] + p_.radius[j];
@@ -272,13 +326,12 @@ void Simulation::pair_forces() {
           pc_.touching[r] = 0;
           pc_.hist.set_as<Law::keeps_roll, Law::keeps_state>(r, {});
           pc_.f[r] = {};
-          pc_.t_i[r] = {};
           pc_.t_j[r] = {};
         }
         return;
       }
       const contact::ContactGeometry g =
-          contact::pair_geometry(d, std::sqrt(dist2), p_.radius[i], p_.radius[j], pc_.rm[r], p_.mass[i], p_.mass[j],
+          contact::pair_geometry(d, std::sqrt(dist2), p_.radius[i], p_.radius[j], p_.mass[i], p_.mass[j],
                                  p_.inv_inertia[i], p_.inv_inertia[j], p_.v[i], p_.v[j], p_.omega[i], p_.omega[j]);
       const auto& pp = pairs_[static_cast<std::size_t>(p_.material[i] * nm + p_.material[j])];
       contact::ContactHistory h = pc_.hist.get_as<Law::keeps_roll, Law::keeps_state>(r);
@@ -286,44 +339,77 @@ void Simulation::pair_forces() {
       pc_.hist.set_as<Law::keeps_roll, Law::keeps_state>(r, h);
       pc_.touching[r] = 1;
       pc_.f[r] = cf.f;
-      pc_.t_i[r] = cf.t_i;
+      t_i = cf.t_i;
       pc_.t_j[r] = cf.t_j;
       ratio = raise_overlap_ratio(ratio, g.delta, g.r_min);
     };
     const SimdPairLaw vec = cfg_.simd && simd_enabled() ? simd_law<Law>() : SimdPairLaw::none;
-    if (vec == SimdPairLaw::none) {
-      max_ratio = max_over(pc_.size(), pair_at_, [&](std::size_t lo, std::size_t hi) {
-        real_t ratio = 0;
-        for (std::size_t r = lo; r < hi; ++r) row(r, ratio);
-        return ratio;
-      });
-      return 0;
-    }
-    // Each share in whole vectors, the rest by the scalar row: the same per-row results as the
-    // loop above, on any thread count and vector width (pair_kernel_simd.hpp).
+    // The vector kernel does whole vectors of a chunk, the scalar row the rest: the same per-row
+    // results on any thread count and vector width (pair_kernel_simd.hpp).
     PairKernelRows rows;
-    rows.i = pc_.i.data();
-    rows.j = pc_.j.data();
-    rows.rm = pc_.rm.data();
-    rows.x = p_.x.data();
-    rows.v = p_.v.data();
-    rows.omega = p_.omega.data();
-    rows.radius = p_.radius.data();
-    rows.inv_inertia = p_.inv_inertia.data();
-    rows.material = p_.material.data();
-    rows.n_materials = nm;
-    rows.uniform_pair = uniform_material_ >= 0 ? uniform_material_ * (nm + 1) : -1;
-    rows.pair_table = pair_table_simd_.data();
-    rows.xi = pc_.hist.xi.data();
-    rows.f = pc_.f.data();
-    rows.t_i = pc_.t_i.data();
-    rows.t_j = pc_.t_j.data();
-    rows.touching = pc_.touching.data();
-    rows.dt = dt;
-    rows.dom = dom;
-    max_ratio = max_over(pc_.size(), pair_at_, [&](std::size_t lo, std::size_t hi) {
+    if (vec != SimdPairLaw::none) {
+      rows.j = pc_.j.data();
+      rows.mass = p_.mass.data();
+      rows.x = p_.x.data();
+      rows.v = p_.v.data();
+      rows.omega = p_.omega.data();
+      rows.radius = p_.radius.data();
+      rows.inv_inertia = p_.inv_inertia.data();
+      rows.material = p_.material.data();
+      rows.n_materials = nm;
+      rows.uniform_pair = uniform_material_ >= 0 ? uniform_material_ * (nm + 1) : -1;
+      rows.pair_table = pair_table_simd_.data();
+      rows.xi = pc_.hist.xi.data();
+      rows.f = pc_.f.data();
+      rows.t_j = pc_.t_j.data();
+      rows.touching = pc_.touching.data();
+      rows.dt = dt;
+      rows.dom = dom;
+    }
+    max_ratio = max_over(n, grain_at_, [&](std::size_t lo, std::size_t hi) {
       real_t ratio = 0;
-      for (std::size_t r = pair_kernel_simd(vec, rows, lo, hi, ratio); r < hi; ++r) row(r, ratio);
+      if (lo >= hi) return ratio;
+      Vec3 t_i[kChunk];
+      index_t first_of[kChunk];
+      // The running total of grain k: gravity, then its rows as first grain in row order.
+      std::size_t k = lo;
+      Vec3 f = p_.mass[k] * grav, t{};
+      int c = 0;
+      auto next_grain = [&]() {
+        p_.force[k] = f;
+        p_.torque[k] = t;
+        p_.contacts[k] = c;
+        if (++k < hi) {
+          f = p_.mass[k] * grav;
+          t = {};
+          c = 0;
+        }
+      };
+      const auto end = static_cast<std::size_t>(pc_.first[hi]);
+      for (auto r0 = static_cast<std::size_t>(pc_.first[lo]); r0 < end; r0 += kChunk) {
+        const std::size_t r1 = std::min(end, r0 + kChunk);
+        for (std::size_t r = r0, g = k; r < r1; ++r) {
+          while (r >= static_cast<std::size_t>(pc_.first[g + 1])) ++g;
+          first_of[r - r0] = static_cast<index_t>(g);
+        }
+        std::size_t r = r0;
+        if (vec != SimdPairLaw::none) {
+          PairKernelRows chunk = rows;
+          chunk.i = first_of;
+          chunk.t_i = t_i;
+          chunk.chunk_first = r0;
+          r = pair_kernel_simd(vec, chunk, r0, r1, ratio);
+        }
+        for (; r < r1; ++r) row(r, static_cast<std::size_t>(first_of[r - r0]), t_i[r - r0], ratio);
+        for (r = r0; r < r1; ++r) {
+          while (r >= static_cast<std::size_t>(pc_.first[k + 1])) next_grain();
+          if (!pc_.touching[r]) continue;
+          f += pc_.f[r];
+          t += t_i[r - r0];
+          ++c;
+        }
+      }
+      while (k < hi) next_grain();
       return ratio;
     });
     return 0;
@@ -414,7 +500,7 @@ void Simulation::wall_forces() {
     w.torque = {};
     w.contacts = 0;
   }
-  for (std::int64_t ref : wc_.by_wall_id) {
+  for (std::int32_t ref : wc_.by_wall_id) {
     const auto r = static_cast<std::size_t>(ref);
     if (!wc_.touching[r]) continue;
     auto& w = walls_[static_cast<std::size_t>(wc_.w[r])];
@@ -429,26 +515,20 @@ void Simulation::wall_forces() {
 // so that F and T are used while in registers instead of being read back in a second loop.
 void Simulation::gather(bool kick) {
   const std::size_t n = p_.n_owned();
-  const Vec3 g = cfg_.gravity;
   const real_t alpha = cfg_.local_damping;
   const real_t h = 0.5 * cfg_.dt;
   auto grain = [&](std::size_t k, real_t & vmax2, int& bad) __attribute__((always_inline)) {
-    Vec3 f = p_.mass[k] * g, t{};
-    int c = 0;
+    // gravity and the rows where k is first, summed by pair_forces(); then its rows as second grain
+    Vec3 f = p_.force[k], t = p_.torque[k];
+    int c = p_.contacts[k];
     for (std::int32_t s = pc_.start[k]; s < pc_.start[k + 1]; ++s) {
-      const std::int32_t ref = pc_.refs[static_cast<std::size_t>(s)];
-      const auto r = static_cast<std::size_t>(ref >> 1);
+      const auto r = static_cast<std::size_t>(pc_.refs[static_cast<std::size_t>(s)]);
       if (!pc_.touching[r]) continue;
       ++c;
-      if (ref & 1) {
-        f -= pc_.f[r];
-        t += pc_.t_j[r];
-      } else {
-        f += pc_.f[r];
-        t += pc_.t_i[r];
-      }
+      f -= pc_.f[r];
+      t += pc_.t_j[r];
     }
-    for (std::int64_t s = wc_.start[k]; s < wc_.start[k + 1]; ++s) {
+    for (std::int32_t s = wc_.start[k]; s < wc_.start[k + 1]; ++s) {
       const auto r = static_cast<std::size_t>(s);
       if (!wc_.touching[r]) continue;
       ++c;

@@ -1,10 +1,12 @@
 // Contact tables: per-contact arrays for particle-particle and particle-wall contacts.
 //
 // Each candidate pair from the neighbour list owns one row: its slots, whose ids are the key
-// (ARCHITECTURE.md; not stored: id[i], id[j] of the particle store), its history, and the force
-// and torques of this step. Forces are
-// computed once per row, then each grain gathers its rows in a fixed order (partners sorted by
-// id; walls by index), so the sum is bitwise independent of the thread count, the store order and
+// (ARCHITECTURE.md; not stored: id[i], id[j] of the particle store), its history, and what the
+// second grain j gathers of this step: the force on i and the torque on j. Forces are computed
+// once per row and summed per grain in a fixed order: gravity, the rows where the grain is first
+// (partners of higher id, ascending), summed by the pair pass as soon as they are evaluated, then
+// in the gather the rows where it is second (partners of lower id, ascending), walls by index and
+// bonds by partner id. So the sum is bitwise independent of the thread count, the store order and
 // the rebuild timing (ARCHITECTURE.md). A row whose pair is not touching has zero history: when a
 // contact ends, its history ends with it. At a rebuild the history of touching rows is carried
 // to the new rows by id key.
@@ -12,6 +14,7 @@
 // Parallel bonds sit beside these in a bond table keyed by the same id pair (bond_table.hpp); the
 // contact rows act in parallel with them whenever a bonded pair touches.
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -81,28 +84,41 @@ struct HistoryColumns {
 };
 
 struct PairContacts {
-  std::vector<index_t> i, j;  // slots, id[i] < id[j]; kept valid when grains are removed
+  // The slots of a row, i and j with id[i] < id[j], kept valid when grains are removed. Rows are
+  // in order of i, which is not stored: the rows of slot s as i are first[s] .. first[s + 1]. The
+  // pair pass walks them per grain; i_of(r) and first_grains() give i elsewhere.
+  std::vector<std::int32_t> first;
+  std::vector<index_t> j;
   HistoryColumns hist;
-  // R* and m* of the pair, formed at the rebuild (contact::effective_radius_mass): they change
-  // only when a radius or mass does, which needs a rebuild anyway. Saves a division per row.
-  std::vector<contact::EffectiveRadiusMass> rm;
-  std::vector<Vec3> f, t_i, t_j;  // force on i [N], torques [N m]
+  // Force on i [N] and torque on j [N m], which j gathers. The torque on i is summed into i's
+  // total in the pair pass (Simulation::pair_forces) and not kept.
+  std::vector<Vec3> f, t_j;
   // The overlap is not stored: Simulation::pair_overlap(r) forms it from the positions, which the
   // step leaves where its forces were evaluated (the same operations as the kernels: the same bits).
   std::vector<std::uint8_t> touching;
-  // Gather lists: rows of slot s are refs[start[s] .. start[s+1]), each (row << 1 | is_j); 32-bit
-  // (rebuild() checks that 2 rows fit).
+  // Gather lists: the rows where slot s is j are refs[start[s] .. start[s+1]), sorted by the id of
+  // i; 32-bit (rebuild() checks that the rows fit).
   std::vector<std::int32_t> start;
   std::vector<std::int32_t> refs;
 
-  std::size_t size() const { return i.size(); }
+  std::size_t size() const { return j.size(); }
+  // The first grain of row r: O(log N).
+  index_t i_of(std::size_t r) const {
+    const auto it = std::upper_bound(first.begin(), first.end(), static_cast<std::int32_t>(r));
+    return static_cast<index_t>(it - first.begin() - 1);
+  }
+  // The first grain of every row, in row order (outputs and checks that loop over all rows).
+  std::vector<index_t> first_grains() const {
+    std::vector<index_t> out(size());
+    for (std::size_t s = 0; s + 1 < first.size(); ++s)
+      for (auto r = static_cast<std::size_t>(first[s]); r < static_cast<std::size_t>(first[s + 1]); ++r)
+        out[r] = static_cast<index_t>(s);
+    return out;
+  }
   void resize(std::size_t n) {
-    i.resize(n);
     j.resize(n);
     hist.resize(n);
-    rm.resize(n);
     f.assign(n, {});
-    t_i.assign(n, {});
     t_j.assign(n, {});
     touching.assign(n, 0);
   }
@@ -116,8 +132,8 @@ struct WallContacts {
   std::vector<Vec3> f, t, x_c;  // force and torque on the grain [N], [N m]; contact point [m]
   std::vector<real_t> overlap;
   std::vector<std::uint8_t> touching;
-  std::vector<std::int64_t> start;       // rows of slot s: start[s] .. start[s+1]
-  std::vector<std::int64_t> by_wall_id;  // rows sorted by (wall, id): the wall-force sum order
+  std::vector<std::int32_t> start;       // rows of slot s: start[s] .. start[s+1]
+  std::vector<std::int32_t> by_wall_id;  // rows sorted by (wall, id): the wall-force sum order
 
   std::size_t size() const { return p.size(); }
   void resize(std::size_t n) {

@@ -41,15 +41,16 @@ CriticalStep Simulation::rows_critical_step() const {
   };
   contact::dispatch(cfg_.law, [&]<class Law>() {
     using Normal = typename Law::normal_model;
+    const std::vector<index_t> row_i = pc_.first_grains();
     for (std::size_t r = 0; r < pc_.size(); ++r) {
-      if (!pc_.touching[r] || !(pair_overlap(r) > 0)) continue;
-      const auto i = static_cast<std::size_t>(pc_.i[r]), j = static_cast<std::size_t>(pc_.j[r]);
+      if (!pc_.touching[r] || !(pair_overlap(r, row_i[r]) > 0)) continue;
+      const auto i = static_cast<std::size_t>(row_i[r]), j = static_cast<std::size_t>(pc_.j[r]);
       const Vec3 d = cfg_.domain.separation(p_.x[j], p_.x[i]);
       const real_t dist = norm(d);
       if (dist == 0) continue;
       const contact::ContactGeometry g =
-          contact::pair_geometry(d, dist, p_.radius[i], p_.radius[j], pc_.rm[r], p_.mass[i], p_.mass[j],
-                                 p_.inv_inertia[i], p_.inv_inertia[j], p_.v[i], p_.v[j], p_.omega[i], p_.omega[j]);
+          contact::pair_geometry(d, dist, p_.radius[i], p_.radius[j], p_.mass[i], p_.mass[j], p_.inv_inertia[i],
+                                 p_.inv_inertia[j], p_.v[i], p_.v[j], p_.omega[i], p_.omega[j]);
       const auto& pp = pairs_[static_cast<std::size_t>(p_.material[i] * nm + p_.material[j])];
       const real_t s_n = Normal::evaluate(g, pp).s_n, s_t = tangential(s_n, pp);
       for (std::size_t k : {i, j}) {

@@ -106,9 +106,18 @@ size_t DriftRowsImpl(const DriftRows& a, size_t begin, size_t end, real_t* maxd2
                              hn::IfThenElse(hn::Lt(xx[k], lo[k]), hn::Add(xx[k], L[k]), xx[k]));
     }
     hn::StoreInterleaved3(xx[0], xx[1], xx[2], d, &a.x[r].x);
-    if (a.x_at_rebuild) {
+    if (a.x_at_rebuild || a.x_at_rebuild_f) {
       V x0[3];
-      hn::LoadInterleaved3(d, &a.x_at_rebuild[r].x, x0[0], x0[1], x0[2]);
+      if (a.x_at_rebuild) {
+        hn::LoadInterleaved3(d, &a.x_at_rebuild[r].x, x0[0], x0[1], x0[2]);
+      } else {  // x_ref + double(x0f), as Simulation::first_half
+        const hn::Rebind<float, D> df;
+        hn::Vec<decltype(df)> f0, f1, f2;
+        hn::LoadInterleaved3(df, &a.x_at_rebuild_f[r].x, f0, f1, f2);
+        x0[0] = hn::Add(hn::Set(d, a.x_ref.x), hn::PromoteTo(d, f0));
+        x0[1] = hn::Add(hn::Set(d, a.x_ref.y), hn::PromoteTo(d, f1));
+        x0[2] = hn::Add(hn::Set(d, a.x_ref.z), hn::PromoteTo(d, f2));
+      }
       V dd[3];
       for (int k = 0; k < 3; ++k) {
         dd[k] = hn::Sub(xx[k], x0[k]);

@@ -14,6 +14,11 @@
 
 namespace granum::sim {
 
+// A position at the last rebuild about a reference point, in single precision (Simulation::rebuild).
+struct Vec3f {
+  float x, y, z;
+};
+
 struct DriftRows {
   Vec3* v = nullptr;
   Vec3* omega = nullptr;
@@ -23,7 +28,11 @@ struct DriftRows {
   const Vec3* torque = nullptr;
   const real_t* inv_mass = nullptr;
   const real_t* inv_inertia = nullptr;
-  const Vec3* x_at_rebuild = nullptr;  // null: no displacement tracking
+  // The positions at the last rebuild, as doubles or as floats about x_ref (x_ref + x0); both null:
+  // no displacement tracking.
+  const Vec3* x_at_rebuild = nullptr;
+  const Vec3f* x_at_rebuild_f = nullptr;
+  Vec3 x_ref{};
   real_t dt = 0;
   Domain dom;
 };

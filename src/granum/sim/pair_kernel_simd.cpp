@@ -182,7 +182,7 @@ size_t PairRows(const PairKernelRows& a, size_t begin, size_t end, real_t& max_r
   const real_t* pt1 = pt + (a.uniform_pair > 0 ? a.uniform_pair * kPairFields : 0);
   size_t r = begin;
   for (; r + N <= end; r += N) {
-    const auto i32 = hn::LoadU(d32, a.i + r);
+    const auto i32 = hn::LoadU(d32, a.i + (r - a.chunk_first));
     const auto j32 = hn::LoadU(d32, a.j + r);
     const auto ii = hn::PromoteTo(di, i32);
     const auto jj = hn::PromoteTo(di, j32);
@@ -208,7 +208,6 @@ size_t PairRows(const PairKernelRows& a, size_t begin, size_t end, real_t& max_r
         a.touching[r + k] = 0;
         a.xi[r + k] = {};
         a.f[r + k] = {};
-        a.t_i[r + k] = {};
         a.t_j[r + k] = {};
       }
       continue;
@@ -220,8 +219,12 @@ size_t PairRows(const PairKernelRows& a, size_t begin, size_t end, real_t& max_r
     const V delta = hn::Sub(rs, dist);
     const V lever_i = hn::Sub(r_i, hn::Mul(half, delta));
     const V lever_j = hn::Sub(r_j, hn::Mul(half, delta));
-    V r_eff, m_eff;
-    hn::LoadInterleaved2(d, &a.rm[r].r_eff, r_eff, m_eff);
+    // contact::effective_radius_mass
+    const V m_i = hn::GatherIndex(d, a.mass, ii), m_j = hn::GatherIndex(d, a.mass, jj);
+    const V ms = hn::Add(m_i, m_j);
+    const V inv = hn::Div(hn::Set(d, 1.0), hn::Mul(rs, ms));
+    const V r_eff = hn::Mul(hn::Mul(hn::Mul(r_i, r_j), ms), inv);
+    const V m_eff = hn::Mul(hn::Mul(hn::Mul(m_i, m_j), rs), inv);
     const V3 w_i = load3(d, a.omega, i3);
     const V3 w_j = load3(d, a.omega, j3);
     const V3 lever_w = add3(scale3(w_i, lever_i), scale3(w_j, lever_j));
@@ -264,7 +267,7 @@ size_t PairRows(const PairKernelRows& a, size_t begin, size_t end, real_t& max_r
     const V3 fo = zero_unless3(touch, f), tio = zero_unless3(touch, t_i), tjo = zero_unless3(touch, t_j);
     const V3 xo = zero_unless3(touch, xi);
     store_rows3(d, fo, a.f + r);
-    store_rows3(d, tio, a.t_i + r);
+    store_rows3(d, tio, a.t_i + (r - a.chunk_first));
     store_rows3(d, tjo, a.t_j + r);
     store_rows3(d, xo, a.xi + r);
     store_touching(d, touch, a.touching + r);

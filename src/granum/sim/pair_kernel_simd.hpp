@@ -8,7 +8,8 @@
 // root round the same in a vector lane as in a scalar register, so every width gives the scalar
 // result bit for bit. The scalar branches become masks: both sides are computed and the row's
 // side is selected, except that a side no lane of the vector takes is skipped. Rows that do not
-// touch get exactly what the scalar loop leaves in them (zero force, torques and history).
+// touch get exactly what the scalar loop leaves in them (zero force, torque on j and history; the
+// torque on i, a buffer the caller sums at once, is defined for touching rows only).
 //
 // Laws with a vector kernel: hertz normal, any damping (it only sets gamma), mindlin tangential,
 // cdt or no rolling: the `hertz_mindlin` preset and its variants. Other laws run the scalar loop.
@@ -34,13 +35,17 @@ enum PairField { pf_E = 0, pf_G, pf_gamma, pf_mu, pf_mu_roll, pf_limit };
 std::vector<real_t> simd_pair_table(const std::vector<state::PairParams>& pairs);
 
 struct PairKernelRows {
+  // Rows r of a chunk starting at row chunk_first: their first slots i[r - chunk_first] and the
+  // torques on i, t_i[r - chunk_first] (written for touching rows only), are buffers of the chunk;
+  // the other arrays are indexed by r.
   const index_t* i = nullptr;
+  std::size_t chunk_first = 0;
   const index_t* j = nullptr;
-  const contact::EffectiveRadiusMass* rm = nullptr;
   const Vec3* x = nullptr;
   const Vec3* v = nullptr;
   const Vec3* omega = nullptr;
   const real_t* radius = nullptr;
+  const real_t* mass = nullptr;
   const real_t* inv_inertia = nullptr;
   const int* material = nullptr;
   int n_materials = 1;

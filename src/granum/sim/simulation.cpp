@@ -60,18 +60,37 @@ void Simulation::remove_particles(const std::vector<ident_t>& ids) {
   for (index_t s : slots) to[static_cast<std::size_t>(s)] = -1;
   index_t next = 0;
   for (auto& t : to) t = t < 0 ? -1 : next++;
-  for (std::size_t r = 0; r < pc_.size(); ++r) {
-    const index_t i = to[static_cast<std::size_t>(pc_.i[r])], j = to[static_cast<std::size_t>(pc_.j[r])];
-    if (i >= 0 && j >= 0) {
-      pc_.i[r] = i;
-      pc_.j[r] = j;
-      continue;
-    }
-    pc_.i[r] = pc_.j[r] = 0;  // the pair (0, 0) never touches (pair_forces: dist2 == 0)
-    pc_.touching[r] = 0;
-    pc_.hist.clear(r);
-    pc_.f[r] = pc_.t_i[r] = pc_.t_j[r] = {};
+  // The rows of a removed first grain join the rows of the survivor before it (or after it, at
+  // the start) as pairs (i, i), which never touch (pair_forces: dist2 == 0), as do the rows whose
+  // second grain was removed.
+  const std::size_t old_n = pc_.first.empty() ? 0 : pc_.first.size() - 1;
+  std::vector<std::int32_t> first{0};
+  std::vector<index_t> was;  // old first slot of each new owner
+  for (std::size_t s = 0; s < old_n; ++s) {
+    if (to[s] < 0) continue;
+    if (to[s] > 0) first.push_back(pc_.first[s]);
+    was.push_back(static_cast<index_t>(s));
   }
+  first.push_back(static_cast<std::int32_t>(pc_.size()));
+  if (was.empty()) {
+    pc_.resize(0);
+    first.assign(1, 0);
+  }
+  for (std::size_t t = 0; t + 1 < first.size(); ++t)
+    for (auto r = static_cast<std::size_t>(first[t]); r < static_cast<std::size_t>(first[t + 1]); ++r) {
+      const bool own = r >= static_cast<std::size_t>(pc_.first[static_cast<std::size_t>(was[t])]) &&
+                       r < static_cast<std::size_t>(pc_.first[static_cast<std::size_t>(was[t]) + 1]);
+      const index_t j = to[static_cast<std::size_t>(pc_.j[r])];
+      if (own && j >= 0) {
+        pc_.j[r] = j;
+        continue;
+      }
+      pc_.j[r] = static_cast<index_t>(t);
+      pc_.touching[r] = 0;
+      pc_.hist.clear(r);
+      pc_.f[r] = pc_.t_j[r] = {};
+    }
+  pc_.first.swap(first);
   for (std::size_t r = 0; r < wc_.size(); ++r) {
     const index_t k = to[static_cast<std::size_t>(wc_.p[r])];
     wc_.p[r] = k >= 0 ? k : 0;
@@ -178,7 +197,16 @@ void Simulation::update_walls() {
 real_t Simulation::first_half() {
   const real_t h = 0.5 * cfg_.dt, dt = cfg_.dt;
   const std::size_t n = p_.n_owned();
-  const bool track = x_at_rebuild_.size() == n && !need_rebuild_;
+  const bool track = displacement_tracked() && !need_rebuild_;
+  const bool as_float = !x_at_rebuild_f_.empty();
+  const Vec3 ref = x_ref_;
+  auto x0 = [&](std::size_t k) {
+    if (!as_float) return x_at_rebuild_[k];
+    const Vec3f& f = x_at_rebuild_f_[k];
+    return Vec3{ref.x + static_cast<real_t>(f.x), ref.y + static_cast<real_t>(f.y), ref.z + static_cast<real_t>(f.z)};
+  };
+  // |x - x_at_rebuild| <= |x - x0| + x_ref_error_ (x0: the stored position, x_ref_error_ its largest error)
+  const real_t err = track ? x_ref_error_ : 0;
   auto grain = [&](std::size_t k, real_t & m2) __attribute__((always_inline)) {
     p_.v[k] += (h * p_.inv_mass[k]) * p_.force[k];
     p_.omega[k] += (h * p_.inv_inertia[k]) * p_.torque[k];
@@ -186,14 +214,14 @@ real_t Simulation::first_half() {
     p_.q[k] = rotate_by(p_.q[k], p_.omega[k], dt);
     cfg_.domain.wrap(p_.x[k]);
     // displacement since the last rebuild, minimum image (a wrapped grain has not moved by L)
-    if (track) m2 = std::max(m2, norm2(cfg_.domain.separation(x_at_rebuild_[k], p_.x[k])));
+    if (track) m2 = std::max(m2, norm2(cfg_.domain.separation(x0(k), p_.x[k])));
   };
   if (!(cfg_.simd && simd_enabled()))
-    return std::sqrt(max_over(n, grain_at_, [&](std::size_t lo, std::size_t hi) {
-      real_t m2 = 0;
-      for (std::size_t k = lo; k < hi; ++k) grain(k, m2);
-      return m2;
-    }));
+    return err + std::sqrt(max_over(n, grain_at_, [&](std::size_t lo, std::size_t hi) {
+             real_t m2 = 0;
+             for (std::size_t k = lo; k < hi; ++k) grain(k, m2);
+             return m2;
+           }));
   // Whole vectors, the rest by the loop above: the same bits (sim/drift_kernel_simd.hpp).
   DriftRows rows;
   rows.v = p_.v.data();
@@ -204,18 +232,20 @@ real_t Simulation::first_half() {
   rows.torque = p_.torque.data();
   rows.inv_mass = p_.inv_mass.data();
   rows.inv_inertia = p_.inv_inertia.data();
-  rows.x_at_rebuild = track ? x_at_rebuild_.data() : nullptr;
+  rows.x_at_rebuild = track && !as_float ? x_at_rebuild_.data() : nullptr;
+  rows.x_at_rebuild_f = track && as_float ? x_at_rebuild_f_.data() : nullptr;
+  rows.x_ref = ref;
   rows.dt = dt;
   rows.dom = cfg_.domain;
-  return std::sqrt(max_over(n, grain_at_, [&](std::size_t lo, std::size_t hi) {
-    real_t m2 = 0;
-    for (std::size_t k = drift_kernel_simd(rows, lo, hi, m2); k < hi; ++k) grain(k, m2);
-    return m2;
-  }));
+  return err + std::sqrt(max_over(n, grain_at_, [&](std::size_t lo, std::size_t hi) {
+           real_t m2 = 0;
+           for (std::size_t k = drift_kernel_simd(rows, lo, hi, m2); k < hi; ++k) grain(k, m2);
+           return m2;
+         }));
 }
 
 bool Simulation::neighbor_update_due(real_t moved) const {
-  if (need_rebuild_ || x_at_rebuild_.size() != p_.n_owned()) return true;
+  if (need_rebuild_ || !displacement_tracked()) return true;
   real_t maxw = 0;
   for (std::size_t w = 0; w < walls_.size(); ++w)
     maxw = std::max(maxw, norm(walls_[w].displacement - wall_at_rebuild_[w]));
@@ -237,9 +267,10 @@ void Simulation::blow_up(const std::string& what) const {
   // worst grains: largest overlap and largest speed, and any non-finite one
   real_t worst = -1;
   std::size_t wr = 0;
+  const std::vector<index_t> row_i = pc_.first_grains();
   for (std::size_t r = 0; r < pc_.size(); ++r) {
     if (!pc_.touching[r]) continue;
-    const real_t ratio = pair_overlap(r) / std::min(p_.radius[pc_.i[r]], p_.radius[pc_.j[r]]);
+    const real_t ratio = pair_overlap(r, row_i[r]) / std::min(p_.radius[row_i[r]], p_.radius[pc_.j[r]]);
     if (ratio > worst) {
       worst = ratio;
       wr = r;
@@ -254,8 +285,8 @@ void Simulation::blow_up(const std::string& what) const {
   }
   if (worst > 0) {
     if (wr < pc_.size())
-      s << "  largest overlap: grains " << p_.id[static_cast<std::size_t>(pc_.i[wr])] << " and "
-        << p_.id[static_cast<std::size_t>(pc_.j[wr])] << ", delta = " << pair_overlap(wr) << " m = " << worst
+      s << "  largest overlap: grains " << p_.id[static_cast<std::size_t>(row_i[wr])] << " and "
+        << p_.id[static_cast<std::size_t>(pc_.j[wr])] << ", delta = " << pair_overlap(wr, row_i[wr]) << " m = " << worst
         << " of the smaller radius (limit max_overlap = " << cfg_.max_overlap << ")\n";
     else
       s << "  largest overlap: grain " << wc_.id[wr - pc_.size()] << " on wall '"
@@ -337,10 +368,9 @@ std::vector<Simulation::SavedPairHistory> Simulation::saved_pair_history() const
   // restored but not yet stepped: the contact rows are not built yet, the history waits here
   if (!pending_pairs_.empty() || !pending_walls_.empty()) return pending_pairs_;
   std::vector<SavedPairHistory> out;
-  for (std::size_t r = 0; r < pc_.size(); ++r)
-    if (pc_.touching[r])
-      out.push_back(
-          {p_.id[static_cast<std::size_t>(pc_.i[r])], p_.id[static_cast<std::size_t>(pc_.j[r])], pc_.hist.get(r)});
+  for (std::size_t k = 0; k + 1 < pc_.first.size(); ++k)
+    for (auto r = static_cast<std::size_t>(pc_.first[k]); r < static_cast<std::size_t>(pc_.first[k + 1]); ++r)
+      if (pc_.touching[r]) out.push_back({p_.id[k], p_.id[static_cast<std::size_t>(pc_.j[r])], pc_.hist.get(r)});
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.a != b.a ? a.a < b.a : a.b < b.b; });
   return out;
 }

@@ -11,6 +11,7 @@
 #include "granum/neighbor/neighbor_list.hpp"
 #include "granum/sim/bond_table.hpp"
 #include "granum/sim/contact_table.hpp"
+#include "granum/sim/drift_kernel_simd.hpp"
 #include "granum/sim/phase_times.hpp"
 #include "granum/state/material.hpp"
 #include "granum/state/particle_store.hpp"
@@ -118,9 +119,11 @@ class Simulation {
 
   // The overlap of pair row r at the current positions [m]: delta = R_i + R_j - |x_i - x_j|
   // (contact::pair_geometry), 0 unless the row touches. After a step, the one its forces used.
-  real_t pair_overlap(std::size_t r) const {
+  // i: the row's first slot, where the caller has it (PairContacts::first_grains).
+  real_t pair_overlap(std::size_t r) const { return pc_.touching[r] ? pair_overlap(r, pc_.i_of(r)) : 0; }
+  real_t pair_overlap(std::size_t r, index_t i_slot) const {
     if (!pc_.touching[r]) return 0;
-    const auto i = static_cast<std::size_t>(pc_.i[r]), j = static_cast<std::size_t>(pc_.j[r]);
+    const auto i = static_cast<std::size_t>(i_slot), j = static_cast<std::size_t>(pc_.j[r]);
     return p_.radius[i] + p_.radius[j] - std::sqrt(norm2(cfg_.domain.separation(p_.x[j], p_.x[i])));
   }
   const PairContacts& pair_contacts() const { return pc_; }
@@ -171,6 +174,7 @@ class Simulation {
  private:
   void prepare();
   void rebuild();
+  void keep_positions();  // x_at_rebuild_ or x_at_rebuild_f_
   void split_shares();
   void update_walls();
   real_t first_half();  // returns the largest displacement since the last rebuild [m]
@@ -205,14 +209,24 @@ class Simulation {
   int uniform_material_ = -1;                  // the grains' one material at the last rebuild, or -1
   std::unique_ptr<Team> team_;                 // the step's threads, made by prepare()
   // The team's shares of grains, of equal estimated work (rows and contacts per grain), and of
-  // the pair and wall rows, split where the grain shares are (rows are in order of their first
-  // grain): a thread evaluates the rows of the grains it moved and gathers them, so that their
-  // data stays in that core's cache. Set by rebuild() (split_shares).
-  std::vector<std::size_t> grain_at_, pair_at_, wall_at_;
+  // the wall rows, split where the grain shares are (pair and wall rows are in order of their
+  // first grain, so a grain share is also one of pair rows): a thread evaluates the rows of the
+  // grains it moved and gathers them, so that their data stays in that core's cache. Set by
+  // rebuild() (split_shares).
+  std::vector<std::size_t> grain_at_, wall_at_;
   neighbor::CellList cells_;
   PairContacts pc_;
   WallContacts wc_;
+  // The positions at the last rebuild, for the displacement test of first_half(): as floats about
+  // x_ref_ (12 bytes a grain) when that loses at most skin/32 (x_ref_error_: the largest error),
+  // else as doubles (rebuild()).
   std::vector<Vec3> x_at_rebuild_;
+  std::vector<Vec3f> x_at_rebuild_f_;
+  Vec3 x_ref_{};
+  real_t x_ref_error_ = 0;
+  bool displacement_tracked() const {
+    return (x_at_rebuild_f_.empty() ? x_at_rebuild_.size() : x_at_rebuild_f_.size()) == p_.n_owned();
+  }
   std::vector<Vec3> wall_at_rebuild_;
   Diagnostics diag_;
   PhaseTimes times_;
