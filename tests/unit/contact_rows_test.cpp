@@ -94,3 +94,37 @@ TEST(ContactRows, RemovingGrainsKeepsTheOtherPairsHistory) {
     EXPECT_LT(norm(p.x[i] - p.x[j]), p.radius[i] + p.radius[j]);
   }
 }
+
+namespace {
+
+// Wall rows are made for every wall, however many there are: a grain resting on the 70th plane
+// carries its weight there (the rows once stopped at 64 walls, and the grain fell through).
+TEST(ContactRows, AGrainRestsOnTheSeventiethWall) {
+  state::MaterialTable mt;
+  mt.add(test::material(1e8, 0.3, 2500, 0.3, 0.5, 0));
+  sim::SimulationConfig cfg;
+  cfg.law = contact::ContactLawConfig::preset("hertz_mindlin");
+  cfg.dt = 1e-6;
+  cfg.gravity = {0, 0, -9.81};
+  sim::Simulation s(mt, cfg);
+  for (int w = 0; w < 70; ++w) {
+    walls::Wall wall;
+    wall.name = "plane" + std::to_string(w);
+    wall.kind = walls::WallKind::plane;
+    wall.point = {0, 0, w < 69 ? -1.0 - w : 0.0};  // only the last one is near the grain
+    wall.normal = {0, 0, 1};
+    s.add_wall(wall);
+  }
+  const real_t R = 1e-3;
+  state::ParticleInit p;
+  p.radius = R;
+  p.x = {0, 0, 1.02 * R};
+  s.add_particle(p);
+  s.run(40000);  // 0.04 s: it falls 20 um, bounces and comes to rest
+  const real_t m = s.particles().mass[0];
+  EXPECT_GT(s.particles().x[0].z, 0.99 * R);
+  EXPECT_LT(s.particles().x[0].z, R);
+  EXPECT_NEAR(s.walls()[69].force.z, -m * 9.81, 0.02 * m * 9.81);
+}
+
+}  // namespace

@@ -180,7 +180,7 @@ void Simulation::rebuild() {
   team_->for_shares(n, loop_min(), [&](int, std::size_t lo, std::size_t hi) {
     for (std::size_t k = lo; k < hi; ++k) {
       int cnt = 0;
-      for (std::size_t w = 0; w < nw && w < 64; ++w) cnt += near(k, w);
+      for (std::size_t w = 0; w < nw; ++w) cnt += near(k, w);
       wc_.start[k + 1] = cnt;
     }
   });
@@ -195,7 +195,7 @@ void Simulation::rebuild() {
   team_->for_shares(n, loop_min(), [&](int, std::size_t lo, std::size_t hi) {
     for (std::size_t k = lo; k < hi; ++k) {
       std::size_t r = static_cast<std::size_t>(wc_.start[k]);
-      for (std::size_t w = 0; w < nw && w < 64; ++w) {
+      for (std::size_t w = 0; w < nw; ++w) {
         if (!near(k, w)) continue;
         wc_.p[r] = static_cast<index_t>(k);
         wc_.w[r] = static_cast<int>(w);
