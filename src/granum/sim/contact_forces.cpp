@@ -249,9 +249,11 @@ void Simulation::keep_positions() {
       hi[a] = k ? std::max(hi[a], p_.x[k][a]) : p_.x[k][a];
     }
   x_ref_ = 0.5 * (lo + hi);
-  x_at_rebuild_f_.resize(n);
-  real_t err = 0;
-  for (std::size_t k = 0; k < n; ++k) {
+  // Offsets beyond 1e30 m, or not finite, would not fit a float: then doubles (err stays NaN).
+  const bool fits = n > 0 && hi.x - lo.x < 1e30 && hi.y - lo.y < 1e30 && hi.z - lo.z < 1e30;
+  real_t err = fits ? 0 : std::numeric_limits<real_t>::quiet_NaN();
+  x_at_rebuild_f_.resize(fits ? n : 0);
+  for (std::size_t k = 0; k < n && fits; ++k) {
     const Vec3 u = p_.x[k] - x_ref_;
     const Vec3f f{static_cast<float>(u.x), static_cast<float>(u.y), static_cast<float>(u.z)};
     x_at_rebuild_f_[k] = f;
