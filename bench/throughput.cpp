@@ -37,8 +37,10 @@ int main(int argc, char** argv) {
   granum::sim::Simulation s = granum::bench::lattice_case(nx, ny, nz);
   const auto n = static_cast<double>(s.particles().size());
   s.run(1000);
+  const granum::sim::PhaseTimes before = s.phase_times();
   const auto t0 = std::chrono::steady_clock::now();
   s.run(size == "500" ? 40000 : 4000);
+  const granum::sim::PhaseTimes ph = s.phase_times();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const long peak_kb = rss_kb("VmHWM:"), end_kb = rss_kb("VmRSS:");
   const auto rebuilds = static_cast<long long>(s.diagnostics().rebuilds);
@@ -53,5 +55,12 @@ int main(int argc, char** argv) {
       size.c_str(), n, threads, secs, n * (size == "500" ? 40000 : 4000) / secs,
       2.0 * static_cast<double>(s.contact_count()) / n, rebuilds, peak_kb / 1024.0, (peak_kb - base_kb) * 1024.0 / n,
       (end_kb - base_kb) * 1024.0 / n, (rebuild_kb - base_kb) * 1024.0 / n);
+  // Where the timed steps went, in nanoseconds per particle-step (sim/phase_times.hpp).
+  const double per = 1e9 / (n * (size == "500" ? 40000 : 4000));
+  std::printf("  ns per particle-step: contacts %.1f  walls %.1f  gather %.1f  integration %.1f  neighbour %.1f  "
+              "bonds %.1f  untimed %.1f\n",
+              (ph.contacts - before.contacts) * per, (ph.walls - before.walls) * per, (ph.gather - before.gather) * per,
+              (ph.integration - before.integration) * per, (ph.neighbor - before.neighbor) * per,
+              (ph.bonds - before.bonds) * per, (secs - (ph.total() - before.total())) * per);
   return 0;
 }
