@@ -31,6 +31,11 @@ else()
 endif()
 option(GRANUM_PYTHON "Build the Python module granum._core (needs pybind11-dev)" ${granum_python_default})
 
+# OpenMPI (Debian's libopenmpi-dev): the MPI transport of the communication object
+# (src/granum/parallel, docs/parallel.md). Without it granum builds and runs on one rank.
+find_package(MPI QUIET COMPONENTS CXX)
+option(GRANUM_MPI "Build the MPI transport (needs libopenmpi-dev)" ${MPI_CXX_FOUND})
+
 # Reproducible floating point (ARCHITECTURE.md): no contraction into FMA, never -ffast-math.
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
 if(GRANUM_WERROR)
@@ -61,11 +66,22 @@ add_library(granum_core
   src/granum/measure/crush_analysis.cpp
   src/granum/measure/contact_energy.cpp
   src/granum/protocol/pressure_servo.cpp
+  src/granum/parallel/comm.cpp
+  src/granum/parallel/local_comm.cpp
+  src/granum/parallel/slabs.cpp
+  src/granum/parallel/halo.cpp
 )
 add_library(granum::core ALIAS granum_core)
 target_include_directories(granum_core PUBLIC src)
 target_link_libraries(granum_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt PRIVATE hwy::hwy)
 target_compile_definitions(granum_core PUBLIC GRANUM_VERSION="${PROJECT_VERSION}")
+
+if(GRANUM_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  add_library(granum_mpi src/granum/parallel/mpi_comm.cpp)
+  target_link_libraries(granum_mpi PUBLIC granum_core MPI::MPI_CXX)
+  target_compile_definitions(granum_mpi PUBLIC GRANUM_HAVE_MPI=1)
+endif()
 
 # I/O around the engine: ParaView output, checkpoints, particle import/export (src/granum/io).
 add_subdirectory(src/granum/io)

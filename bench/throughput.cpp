@@ -57,10 +57,11 @@ int main(int argc, char** argv) {
       (end_kb - base_kb) * 1024.0 / n, (rebuild_kb - base_kb) * 1024.0 / n);
   // Where the timed steps went, in nanoseconds per particle-step (sim/phase_times.hpp).
   const double per = 1e9 / (n * (size == "500" ? 40000 : 4000));
-  std::printf("  ns per particle-step: contacts %.1f  walls %.1f  gather %.1f  integration %.1f  neighbour %.1f  "
-              "bonds %.1f  untimed %.1f\n",
-              (ph.contacts - before.contacts) * per, (ph.walls - before.walls) * per, (ph.gather - before.gather) * per,
-              (ph.integration - before.integration) * per, (ph.neighbor - before.neighbor) * per,
-              (ph.bonds - before.bonds) * per, (secs - (ph.total() - before.total())) * per);
+  std::printf(
+      "  ns per particle-step: contacts %.1f  walls %.1f  gather %.1f  integration %.1f  neighbour %.1f  "
+      "bonds %.1f  untimed %.1f\n",
+      (ph.contacts - before.contacts) * per, (ph.walls - before.walls) * per, (ph.gather - before.gather) * per,
+      (ph.integration - before.integration) * per, (ph.neighbor - before.neighbor) * per,
+      (ph.bonds - before.bonds) * per, (secs - (ph.total() - before.total())) * per);
   return 0;
 }

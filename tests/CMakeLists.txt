@@ -26,6 +26,24 @@ granum_test(unit_team unit unit/team_test.cpp)
 granum_test(unit_pair_kernel_simd unit unit/pair_kernel_simd_test.cpp)
 target_link_libraries(unit_pair_kernel_simd PRIVATE hwy::hwy)
 granum_test(unit_drift_kernel_simd unit unit/drift_kernel_simd_test.cpp)
+granum_test(unit_parallel unit parallel/parallel_test.cpp)
+# The same scenarios on MPI ranks (label mpi), when built with MPI; else one test that says so.
+if(GRANUM_MPI)
+  add_executable(mpi_parallel parallel/mpi_parallel_test.cpp)
+  target_link_libraries(mpi_parallel PRIVATE granum_mpi)
+  target_include_directories(mpi_parallel PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  foreach(np 1 2 3 4)
+    add_test(NAME mpi_parallel_${np} COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe
+                                             $<TARGET_FILE:mpi_parallel>)
+    # OpenMPI refuses root unless told; CI runs as root in a throw-away machine.
+    set_tests_properties(mpi_parallel_${np} PROPERTIES LABELS mpi TIMEOUT 300 ENVIRONMENT
+      "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  endforeach()
+else()
+  add_test(NAME mpi_parallel COMMAND ${CMAKE_COMMAND} -E echo
+           "mpi_parallel skipped: granum was built without MPI (install libopenmpi-dev, reconfigure)")
+  set_tests_properties(mpi_parallel PROPERTIES LABELS mpi)
+endif()
 target_link_libraries(unit_drift_kernel_simd PRIVATE hwy::hwy)
 
 

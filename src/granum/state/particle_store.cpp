@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 namespace granum::state {
 
@@ -11,6 +12,7 @@ ident_t ParticleStore::add(const ParticleInit& p, real_t density) {
     throw std::invalid_argument("particle id " + std::to_string(gid) +
                                 " exceeds the largest id, 2^53 - 1 = " + std::to_string(max_ident));
   if (slot_of(gid) >= 0) throw std::invalid_argument("particle id " + std::to_string(gid) + " is used twice");
+  drop_ghosts();  // an owned grain goes before them
   const real_t r = p.radius;
   const real_t m = density * (4.0 / 3.0) * pi * r * r * r;
   id.push_back(gid);
@@ -37,6 +39,43 @@ ident_t ParticleStore::add(const ParticleInit& p, real_t density) {
   return gid;
 }
 
+// f(array, field) for every per-grain array and its field of the record: record() and add_ghost()
+// walk the same list, so a new array cannot be forgotten by one of them.
+template <class Store, class Record, class F>
+static void each_field(Store& s, Record& g, F&& f) {
+  f(s.id, g.id), f(s.radius, g.radius), f(s.mass, g.mass), f(s.inv_mass, g.inv_mass), f(s.inv_inertia, g.inv_inertia),
+      f(s.material, g.material), f(s.contacts, g.contacts), f(s.x, g.x), f(s.v, g.v), f(s.omega, g.omega),
+      f(s.force, g.force), f(s.torque, g.torque), f(s.q, g.q);
+}
+
+GrainRecord ParticleStore::record(std::size_t k) const {
+  GrainRecord g;
+  each_field(*this, g, [k](const auto& array, auto& field) { field = array[k]; });
+  return g;
+}
+
+void ParticleStore::add_ghost(const GrainRecord& g) {
+  each_field(*this, g, [](auto& array, const auto& field) { array.push_back(field); });
+}
+
+void ParticleStore::add_record(const GrainRecord& g) {
+  if (g.id < 0 || g.id > max_ident)
+    throw std::invalid_argument("particle id " + std::to_string(g.id) + " out of range");
+  if (slot_of(g.id) >= 0) throw std::invalid_argument("particle id " + std::to_string(g.id) + " is used twice");
+  drop_ghosts();
+  add_ghost(g);
+  ++n_owned_;
+  next_id_ = std::max(next_id_, g.id + 1);
+  if (by_id_.empty() || id[by_id_.back()] < g.id)
+    by_id_.push_back(static_cast<index_t>(id.size() - 1));
+  else
+    rebuild_maps();
+}
+
+void ParticleStore::drop_ghosts() {
+  each_array([n = n_owned_](auto& a) { a.resize(n); });
+}
+
 template <class T>
 static void apply_order(std::vector<T>& a, const std::vector<index_t>& order) {
   std::vector<T> out(order.size());
@@ -45,29 +84,24 @@ static void apply_order(std::vector<T>& a, const std::vector<index_t>& order) {
 }
 
 void ParticleStore::permute(const std::vector<index_t>& order) {
-  apply_order(id, order);
-  apply_order(radius, order);
-  apply_order(mass, order);
-  apply_order(inv_mass, order);
-  apply_order(inv_inertia, order);
-  apply_order(material, order);
-  apply_order(x, order);
-  apply_order(v, order);
-  apply_order(omega, order);
-  apply_order(force, order);
-  apply_order(torque, order);
-  apply_order(q, order);
-  apply_order(contacts, order);
+  for (index_t k : order)
+    if (k < 0 || static_cast<std::size_t>(k) >= n_owned_)
+      throw std::logic_error("ParticleStore::permute: not an owned slot");
+  each_array([&order](auto& a) { apply_order(a, order); });
   n_owned_ = id.size();
   rebuild_maps();
 }
 
 void ParticleStore::remove(std::vector<index_t> slots) {
-  std::vector<char> drop(size(), 0);
-  for (index_t s : slots) drop[static_cast<std::size_t>(s)] = 1;
+  std::vector<char> drop(n_owned_, 0);
+  for (index_t s : slots) {
+    if (s < 0 || static_cast<std::size_t>(s) >= n_owned_)
+      throw std::logic_error("ParticleStore::remove: not an owned slot");
+    drop[static_cast<std::size_t>(s)] = 1;
+  }
   std::vector<index_t> keep;
-  keep.reserve(size());
-  for (std::size_t k = 0; k < size(); ++k)
+  keep.reserve(n_owned_);
+  for (std::size_t k = 0; k < n_owned_; ++k)
     if (!drop[k]) keep.push_back(static_cast<index_t>(k));
   permute(keep);
 }
@@ -81,8 +115,8 @@ index_t ParticleStore::slot_of(ident_t gid) const {
 }
 
 void ParticleStore::rebuild_maps() {
-  by_id_.resize(id.size());
-  for (std::size_t k = 0; k < id.size(); ++k) by_id_[k] = static_cast<index_t>(k);
+  by_id_.resize(n_owned_);
+  for (std::size_t k = 0; k < n_owned_; ++k) by_id_[k] = static_cast<index_t>(k);
   std::sort(by_id_.begin(), by_id_.end(), [this](index_t a, index_t b) { return id[a] < id[b]; });
 }
 

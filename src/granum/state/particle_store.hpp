@@ -20,6 +20,17 @@ struct ParticleInit {
   Vec3 x{}, v{}, omega{};  // [m], [m/s], [rad/s]
 };
 
+// Everything the store holds of one grain: what migrates to another rank with it, and what a
+// ghost copy carries (parallel/halo.hpp).
+struct GrainRecord {
+  ident_t id = -1;
+  real_t radius = 0, mass = 0, inv_mass = 0, inv_inertia = 0;
+  int material = 0;
+  int contacts = 0;
+  Vec3 x{}, v{}, omega{}, force{}, torque{};
+  Quat q{};
+};
+
 class ParticleStore {
  public:
   // Per-grain arrays, all of length size().
@@ -37,10 +48,20 @@ class ParticleStore {
   // Appends an owned grain; density in [kg/m^3]. Returns its id.
   ident_t add(const ParticleInit& p, real_t density);
 
+  // A grain as one record, and back: an owned grain (its id must be new to this store) or a ghost
+  // copy, appended after the owned grains and every earlier ghost. Adding an owned grain drops the
+  // ghosts first (they sit after the owned slots).
+  GrainRecord record(std::size_t slot) const;
+  void add_record(const GrainRecord& g);
+  void add_ghost(const GrainRecord& g);
+  void drop_ghosts();  // back to the owned grains only
+  std::size_t n_ghosts() const { return size() - n_owned_; }
+
   // Removes the grains at the given slots (any order); ids are not reused.
   void remove(std::vector<index_t> slots);
 
-  // Applies new_slot -> old slot: after the call, slot k holds what old slot order[k] held.
+  // Applies new_slot -> old slot: after the call, slot k holds what old slot order[k] held; every
+  // slot in `order` is owned, and the ghosts are dropped.
   void permute(const std::vector<index_t>& order);
 
   // Slot of a global id, or -1.
@@ -54,6 +75,13 @@ class ParticleStore {
   void set_next_id(ident_t n) { next_id_ = n; }
 
  private:
+  // f(array) for every per-grain array (what permute and drop_ghosts touch; add and record name
+  // each one).
+  template <class F>
+  void each_array(F&& f) {
+    f(id), f(radius), f(mass), f(inv_mass), f(inv_inertia), f(material), f(x), f(v), f(omega), f(force), f(torque),
+        f(q), f(contacts);
+  }
   void rebuild_maps();
   std::size_t n_owned_ = 0;
   ident_t next_id_ = 0;

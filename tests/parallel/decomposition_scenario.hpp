@@ -1,0 +1,189 @@
+// A decomposition scenario run by every rank of a Comm: grains move by a smooth flow plus a
+// jitter (a pure function of id and step, so every rank can compute where every grain is), the
+// slabs are rebalanced every third step, grains migrate, the halo is rebuilt, and each step is
+// checked against a brute-force reference over all grains:
+//  - every grain is owned by exactly one rank, the one whose slab holds it, with its data bitwise
+//    as the reference trajectory has it;
+//  - each rank's pairs (owned with owned or ghost, within R_i + R_j + skin, by N^2 search) are
+//    exactly the reference pairs with an owned grain there: none lost, none doubled;
+//  - each bond with an owned grain finds its partner on that rank (owned or ghost);
+//  - ghost refreshes carry the owners' new velocities;
+//  - after a rebalance the costs are shared out evenly.
+// Used by unit_parallel (in-process ranks) and mpi_parallel (MPI ranks).
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "granum/core/rng.hpp"
+#include "granum/parallel/halo.hpp"
+
+namespace granum::test {
+
+struct DecompositionCase {
+  const char* name = "";
+  Vec3 box{30e-3, 12e-3, 12e-3};  // [m], from the origin
+  bool periodic[3] = {false, false, false};
+  int grains = 600;
+  int steps = 18;
+  double r_min = 0.5e-3, r_max = 1e-3, skin = 0.2e-3;  // [m]
+};
+
+// The failures seen on this rank (empty: all checks passed).
+inline std::vector<std::string> run_decomposition(parallel::Comm& comm, const DecompositionCase& c) {
+  std::vector<std::string> fail;
+  auto check = [&](bool ok, const std::string& what) {
+    if (!ok && fail.size() < 20)
+      fail.push_back(std::string(c.name) + ", rank " + std::to_string(comm.rank()) + ": " + what);
+    return ok;
+  };
+  Domain d;
+  d.lo = {0, 0, 0};
+  d.hi = c.box;
+  for (int a = 0; a < 3; ++a) d.periodic[a] = c.periodic[a];
+  const double width = 2 * c.r_max + c.skin;
+  const auto n = static_cast<std::size_t>(c.grains);
+
+  // The reference: every grain, on every rank.
+  std::vector<Vec3> x(n);
+  std::vector<double> r(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    r[k] = c.r_min + (c.r_max - c.r_min) * uniform01(7, 1, k);
+    for (int a = 0; a < 3; ++a) x[k][a] = c.box[a] * uniform01(7, 2 + a, k);
+  }
+  // Bonds: the pairs that overlap at the start.
+  std::vector<std::pair<ident_t, ident_t>> bonds;
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = a + 1; b < n; ++b)
+      if (norm(d.separation(x[a], x[b])) < r[a] + r[b]) bonds.emplace_back(a, b);
+  auto move = [&](Vec3& p, std::size_t id, int step) {
+    for (int a = 0; a < 3; ++a) {
+      const int b = (a + 1) % 3;
+      // a rigid sway (migration across every cut), a gentle shear flow, a jitter
+      p[a] += 0.3 * width * std::sin(0.9 * step + a) + 0.002 * c.box[b] * std::sin(2 * pi * p[b] / c.box[b] + step) +
+              0.02 * c.r_min * (2 * uniform01(9, static_cast<std::uint64_t>(step), 3 * id + a) - 1);
+    }
+    d.wrap(p);
+  };
+
+  state::ParticleStore p;
+  if (comm.rank() == 0)
+    for (std::size_t k = 0; k < n; ++k) {
+      state::ParticleInit g;
+      g.id = static_cast<ident_t>(k);
+      g.radius = r[k];
+      g.x = x[k];
+      p.add(g, 2650);
+    }
+  parallel::Slabs slabs;
+  slabs.cut.assign(static_cast<std::size_t>(comm.size()) + 1, 0.0);
+  slabs.cut.front() = -1e300;
+  slabs.cut.back() = 1e300;                      // everything on the last rank until the first balance
+  std::int64_t moved = 0, ghosts = 0, seam = 0;  // that the scenario exercises what it checks
+  for (int step = 0; step < c.steps; ++step) {
+    for (std::size_t k = 0; k < n; ++k) move(x[k], k, step);
+    for (std::size_t k = 0; k < p.n_owned(); ++k) move(p.x[k], static_cast<std::size_t>(p.id[k]), step);
+    std::vector<std::int64_t> cost(p.n_owned());
+    for (std::size_t k = 0; k < p.n_owned(); ++k) cost[k] = 1 + p.id[k] % 5;
+    const bool rebalance = step % 3 == 0;
+    if (rebalance) slabs = parallel::balance_slabs(p.n_owned(), p.x.data(), cost.data(), d, comm);
+    moved += static_cast<std::int64_t>(parallel::migrate(p, slabs, comm));
+    const parallel::Halo halo = parallel::build_halo(p, slabs, width, comm);
+    const std::string at = "step " + std::to_string(step) + ": ";
+
+    // Ownership and data.
+    std::set<ident_t> owned;
+    std::int64_t my_cost = 0;
+    for (std::size_t k = 0; k < p.n_owned(); ++k) {
+      const auto id = static_cast<std::size_t>(p.id[k]);
+      owned.insert(p.id[k]);
+      my_cost += 1 + p.id[k] % 5;
+      check(slabs.owner(p.x[k][slabs.axis]) == comm.rank(), at + "grain " + std::to_string(id) + " outside its slab");
+      check(p.x[k].x == x[id].x && p.x[k].y == x[id].y && p.x[k].z == x[id].z && p.radius[k] == r[id],
+            at + "grain " + std::to_string(id) + " lost its bits");
+    }
+    parallel::Bytes mine;
+    parallel::Writer w(mine);
+    for (ident_t id : owned) w.put(id);
+    std::vector<int> times(n, 0);
+    for (const parallel::Bytes& m : comm.allgather(mine)) {
+      parallel::Reader rd(m);
+      while (!rd.done()) ++times[static_cast<std::size_t>(rd.get<ident_t>())];
+    }
+    for (std::size_t k = 0; k < n; ++k)
+      check(times[k] == 1, at + "grain " + std::to_string(k) + " owned " + std::to_string(times[k]) + " times");
+    if (rebalance) {
+      const double imb = parallel::imbalance(my_cost, comm);
+      check(imb >= 1.0 && imb < 1.1, at + "imbalance " + std::to_string(imb) + " after a rebalance");
+    }
+
+    // Ghosts: copies of other ranks' grains, each once, bitwise where the reference has them.
+    std::set<ident_t> present = owned;
+    for (std::size_t g = p.n_owned(); g < p.size(); ++g) {
+      const auto id = static_cast<std::size_t>(p.id[g]);
+      check(present.insert(p.id[g]).second, at + "ghost " + std::to_string(id) + " twice or also owned");
+      check(p.x[g].x == x[id].x && p.x[g].y == x[id].y && p.x[g].z == x[id].z && p.radius[g] == r[id],
+            at + "ghost " + std::to_string(id) + " differs from its owner");
+    }
+    check(halo.shift.size() == p.n_ghosts(), at + "one image shift per ghost");
+    ghosts += static_cast<std::int64_t>(p.n_ghosts());
+    for (auto sh : halo.shift) seam += sh != 0;
+
+    // Pairs: the rank's N^2 search against the reference's.
+    std::vector<std::pair<ident_t, ident_t>> local;
+    for (std::size_t i = 0; i < p.n_owned(); ++i)
+      for (std::size_t j = 0; j < p.size(); ++j) {
+        if (j < p.n_owned() && p.id[j] <= p.id[i]) continue;
+        if (j == i) continue;
+        const double cut = p.radius[i] + p.radius[j] + c.skin;
+        if (norm2(d.separation(p.x[i], p.x[j])) < cut * cut)
+          local.emplace_back(std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j]));
+      }
+    std::sort(local.begin(), local.end());
+    check(std::adjacent_find(local.begin(), local.end()) == local.end(), at + "a pair found twice");
+    std::vector<std::pair<ident_t, ident_t>> ref;
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t b = a + 1; b < n; ++b) {
+        if (!owned.count(static_cast<ident_t>(a)) && !owned.count(static_cast<ident_t>(b))) continue;
+        const double cut = r[a] + r[b] + c.skin;
+        if (norm2(d.separation(x[a], x[b])) < cut * cut) ref.emplace_back(a, b);
+      }
+    if (!check(local == ref,
+               at + std::to_string(local.size()) + " pairs found, the reference has " + std::to_string(ref.size()))) {
+      std::vector<std::pair<ident_t, ident_t>> lost;
+      std::set_difference(ref.begin(), ref.end(), local.begin(), local.end(), std::back_inserter(lost));
+      for (std::size_t k = 0; k < lost.size() && k < 3; ++k)
+        check(false, at + "lost pair " + std::to_string(lost[k].first) + "-" + std::to_string(lost[k].second));
+    }
+
+    // Bonds with an owned end see their partner.
+    for (const auto& [a, b] : bonds) {
+      if (!owned.count(a) && !owned.count(b)) continue;
+      const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
+      if (!check(norm(d.separation(x[ua], x[ub])) < width, at + "the scenario stretched a bond past the halo"))
+        continue;
+      check(present.count(a) && present.count(b),
+            at + "bond " + std::to_string(a) + "-" + std::to_string(b) + " misses its partner");
+    }
+
+    // A refresh carries the owners' velocities to the ghosts.
+    for (std::size_t k = 0; k < p.n_owned(); ++k) p.v[k] = {static_cast<double>(p.id[k]), static_cast<double>(step), 1};
+    parallel::refresh_ghosts(p, halo, comm);
+    for (std::size_t g = p.n_owned(); g < p.size(); ++g)
+      check(p.v[g].x == static_cast<double>(p.id[g]) && p.v[g].y == step, at + "a ghost missed its refresh");
+  }
+  moved = comm.sum(moved);
+  ghosts = comm.sum(ghosts);
+  seam = comm.sum(seam);
+  if (comm.size() > 1) {
+    check(moved > 0 && ghosts > 0, "no grain migrated or no ghost was made: the scenario tests nothing");
+    check(!slabs.periodic || seam > 0, "no ghost crossed the periodic seam");
+  }
+  return fail;
+}
+
+}  // namespace granum::test

@@ -1,0 +1,46 @@
+// The decomposition scenarios of unit_parallel over MPI ranks (MpiComm): run by ctest under
+// mpiexec on 1 to 4 ranks (label mpi; 3 and 4 oversubscribe a 2-core machine). Each rank prints
+// its failures; the exit code is 1 on any rank that saw one.
+#include <mpi.h>
+
+#include <cstdio>
+
+#include "granum/parallel/mpi_comm.hpp"
+#include "parallel/decomposition_scenario.hpp"
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  int failed = 0;
+  {
+    granum::parallel::MpiComm comm;
+    using granum::test::DecompositionCase;
+    std::vector<DecompositionCase> cases(4);
+    cases[0].name = "wall-bounded box";
+    cases[1].name = "periodic x";
+    cases[1].periodic[0] = true;
+    cases[2].name = "periodic x, y, z";
+    cases[2].box = {24e-3, 12e-3, 12e-3};
+    cases[2].periodic[0] = cases[2].periodic[1] = cases[2].periodic[2] = true;
+    cases[3].name = "thin slabs";
+    cases[3].box = {9e-3, 8e-3, 6e-3};
+    cases[3].grains = 400;
+    for (const auto& c : cases) {
+      try {
+        for (const auto& f : granum::test::run_decomposition(comm, c)) {
+          std::fprintf(stderr, "FAIL %d ranks, %s\n", comm.size(), f.c_str());
+          failed = 1;
+        }
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "FAIL %d ranks, %s, rank %d: %s\n", comm.size(), c.name, comm.rank(), e.what());
+        failed = 1;
+        MPI_Abort(MPI_COMM_WORLD, 1);  // the other ranks would wait for this one
+      }
+    }
+    int any = 0;
+    MPI_Allreduce(&failed, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    if (comm.rank() == 0) std::printf("mpi_parallel on %d ranks: %s\n", comm.size(), any ? "FAILED" : "all passed");
+    failed = any;
+  }
+  MPI_Finalize();
+  return failed;
+}

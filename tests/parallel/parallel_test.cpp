@@ -1,0 +1,110 @@
+// Migration, halo and balance of the slab decomposition on 1 to 4 in-process ranks (LocalComm),
+// against a brute-force reference (tests/parallel/decomposition_scenario.hpp).
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "granum/parallel/local_comm.hpp"
+#include "parallel/decomposition_scenario.hpp"
+
+namespace {
+using granum::test::DecompositionCase;
+
+void on_ranks(const DecompositionCase& c) {
+  for (int ranks = 1; ranks <= 4; ++ranks) {
+    std::vector<std::vector<std::string>> fails(static_cast<std::size_t>(ranks));
+    granum::parallel::LocalComm::run(ranks, [&](granum::parallel::Comm& comm) {
+      fails[static_cast<std::size_t>(comm.rank())] = granum::test::run_decomposition(comm, c);
+    });
+    for (const auto& f : fails)
+      for (const auto& s : f) ADD_FAILURE() << ranks << " ranks, " << s;
+  }
+}
+}  // namespace
+
+TEST(Decomposition, WallBoundedBox) {
+  DecompositionCase c;
+  c.name = "wall-bounded box";
+  on_ranks(c);
+}
+
+TEST(Decomposition, PeriodicAlongTheCutAxis) {
+  DecompositionCase c;
+  c.name = "periodic x";
+  c.periodic[0] = true;
+  on_ranks(c);
+}
+
+TEST(Decomposition, PeriodicEverywhere) {
+  DecompositionCase c;
+  c.name = "periodic x, y, z";
+  c.box = {24e-3, 12e-3, 12e-3};
+  c.periodic[0] = c.periodic[1] = c.periodic[2] = true;
+  on_ranks(c);
+}
+
+TEST(Decomposition, SlabsThinnerThanTheHalo) {
+  // 4 ranks on 9 mm: slabs of 2.25 mm under a 2.2 mm halo, so ghosts reach past the next rank
+  DecompositionCase c;
+  c.name = "thin slabs";
+  c.box = {9e-3, 8e-3, 6e-3};
+  c.grains = 400;
+  on_ranks(c);
+}
+
+TEST(Decomposition, APeriodicAxisTooShortForItsSlabsIsRefused) {
+  // 2 ranks on a period of 7 mm with a 2.2 mm halo: rank 0 would need two images of one grain
+  DecompositionCase c;
+  c.name = "short period";
+  c.box = {7e-3, 5e-3, 5e-3};
+  c.periodic[0] = true;
+  c.grains = 150;
+  c.steps = 1;
+  try {
+    granum::parallel::LocalComm::run(2,
+                                     [&](granum::parallel::Comm& comm) { granum::test::run_decomposition(comm, c); });
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("too short for 2 slabs"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Decomposition, ExactReductionsInRankOrder) {
+  granum::parallel::LocalComm::run(3, [](granum::parallel::Comm& comm) {
+    const int r = comm.rank();
+    EXPECT_EQ(comm.sum(std::int64_t{r + 1}), 6);
+    EXPECT_EQ(comm.max(0.5 * r), 1.0);
+    EXPECT_EQ(comm.min(-0.25 * r), -0.5);
+    const std::vector<std::int64_t> v{r, 10 * r};
+    EXPECT_EQ(comm.sum(v), (std::vector<std::int64_t>{3, 30}));
+  });
+}
+
+TEST(Decomposition, AGrainRecordCarriesEveryArray) {
+  granum::state::ParticleStore a, b;
+  for (int k = 0; k < 3; ++k) {
+    granum::state::ParticleInit g;
+    g.radius = 1e-3 * (k + 1);
+    g.material = k;
+    g.x = {0.1 * k, 0.2, 0.3};
+    g.v = {1, 2, 3.0 + k};
+    g.omega = {4, 5, 6.0 + k};
+    a.add(g, 2500);
+    a.force[static_cast<std::size_t>(k)] = {7, 8, 9.0 + k};
+    a.torque[static_cast<std::size_t>(k)] = {10, 11, 12.0 + k};
+    a.q[static_cast<std::size_t>(k)] = {0.5, 0.5, 0.5, 0.5};
+    a.contacts[static_cast<std::size_t>(k)] = 3 + k;
+  }
+  const auto r = a.record(1);
+  b.add_record(r);
+  const auto back = b.record(0);
+  EXPECT_EQ(std::memcmp(&r, &back, sizeof r), 0) << "a field was lost between record() and add_record()";
+  b.add_ghost(a.record(2));
+  EXPECT_EQ(b.n_owned(), 1u);
+  EXPECT_EQ(b.n_ghosts(), 1u);
+  EXPECT_EQ(b.slot_of(a.id[2]), -1) << "a ghost is not an owned grain";
+  EXPECT_THROW(b.permute({0, 1}), std::logic_error);
+  b.add_record(a.record(0));  // an owned grain goes before the ghosts: they are dropped
+  EXPECT_EQ(b.n_owned(), 2u);
+  EXPECT_EQ(b.n_ghosts(), 0u);
+}
