@@ -107,4 +107,6 @@ TEST(Decomposition, AGrainRecordCarriesEveryArray) {
   b.add_record(a.record(0));  // an owned grain goes before the ghosts: they are dropped
   EXPECT_EQ(b.n_owned(), 2u);
   EXPECT_EQ(b.n_ghosts(), 0u);
+  EXPECT_THROW(b.add_records({a.record(2), a.record(2)}), std::invalid_argument) << "an id twice";
+  EXPECT_EQ(b.n_owned(), 2u) << "a refused batch leaves the store as it was";
 }

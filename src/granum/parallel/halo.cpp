@@ -26,10 +26,12 @@ std::size_t migrate(state::ParticleStore& p, const Slabs& s, Comm& comm) {
   }
   if (left > 0) p.permute(stay);
   const std::vector<Bytes> in = comm.exchange(std::move(out));
+  std::vector<state::GrainRecord> arrived;
   for (const Bytes& m : in) {
     Reader rd(m);
-    while (!rd.done()) p.add_record(rd.get<state::GrainRecord>());
+    while (!rd.done()) arrived.push_back(rd.get<state::GrainRecord>());
   }
+  p.add_records(arrived);
   return left;
 }
 

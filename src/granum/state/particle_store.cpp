@@ -58,18 +58,28 @@ void ParticleStore::add_ghost(const GrainRecord& g) {
   each_field(*this, g, [](auto& array, const auto& field) { array.push_back(field); });
 }
 
-void ParticleStore::add_record(const GrainRecord& g) {
-  if (g.id < 0 || g.id > max_ident)
-    throw std::invalid_argument("particle id " + std::to_string(g.id) + " out of range");
-  if (slot_of(g.id) >= 0) throw std::invalid_argument("particle id " + std::to_string(g.id) + " is used twice");
+void ParticleStore::add_record(const GrainRecord& g) { add_records({g}); }
+
+void ParticleStore::add_records(const std::vector<GrainRecord>& gs) {
+  // checked before anything is added: a refused batch leaves the store as it was
+  std::vector<ident_t> ids;
+  ids.reserve(gs.size());
+  for (const GrainRecord& g : gs) {
+    if (g.id < 0 || g.id > max_ident)
+      throw std::invalid_argument("particle id " + std::to_string(g.id) + " out of range");
+    if (slot_of(g.id) >= 0) throw std::invalid_argument("particle id " + std::to_string(g.id) + " is used twice");
+    ids.push_back(g.id);
+  }
+  std::sort(ids.begin(), ids.end());
+  const auto twice = std::adjacent_find(ids.begin(), ids.end());
+  if (twice != ids.end()) throw std::invalid_argument("particle id " + std::to_string(*twice) + " is used twice");
   drop_ghosts();
-  add_ghost(g);
-  ++n_owned_;
-  next_id_ = std::max(next_id_, g.id + 1);
-  if (by_id_.empty() || id[by_id_.back()] < g.id)
-    by_id_.push_back(static_cast<index_t>(id.size() - 1));
-  else
-    rebuild_maps();
+  for (const GrainRecord& g : gs) {
+    add_ghost(g);
+    next_id_ = std::max(next_id_, g.id + 1);
+  }
+  n_owned_ = id.size();
+  rebuild_maps();
 }
 
 void ParticleStore::drop_ghosts() {

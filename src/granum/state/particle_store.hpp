@@ -53,6 +53,7 @@ class ParticleStore {
   // ghosts first (they sit after the owned slots).
   GrainRecord record(std::size_t slot) const;
   void add_record(const GrainRecord& g);
+  void add_records(const std::vector<GrainRecord>& gs);  // many at once: the id map is sorted once
   void add_ghost(const GrainRecord& g);
   void drop_ghosts();  // back to the owned grains only
   std::size_t n_ghosts() const { return size() - n_owned_; }
