@@ -4,8 +4,9 @@
 // checked against a brute-force reference over all grains:
 //  - every grain is owned by exactly one rank, the one whose slab holds it, with its data bitwise
 //    as the reference trajectory has it;
-//  - each rank's pairs (owned with owned or ghost, within R_i + R_j + skin, by N^2 search) are
-//    exactly the reference pairs with an owned grain there: none lost, none doubled;
+//  - each rank's pairs (owned with owned or ghost, within R_i + R_j + skin, by N^2 search, and by
+//    the cell list over owned and ghost grains) are exactly the reference pairs with an owned grain
+//    there: none lost, none doubled;
 //  - each bond with an owned grain finds its partner on that rank (owned or ghost);
 //  - ghost refreshes carry the owners' new velocities;
 //  - after a rebalance the costs are shared out evenly.
@@ -20,6 +21,7 @@
 #include <vector>
 
 #include "granum/core/rng.hpp"
+#include "granum/neighbor/neighbor_list.hpp"
 #include "granum/parallel/halo.hpp"
 
 namespace granum::test {
@@ -158,6 +160,25 @@ inline std::vector<std::string> run_decomposition(parallel::Comm& comm, const De
       std::set_difference(ref.begin(), ref.end(), local.begin(), local.end(), std::back_inserter(lost));
       for (std::size_t k = 0; k < lost.size() && k < 3; ++k)
         check(false, at + "lost pair " + std::to_string(lost[k].first) + "-" + std::to_string(lost[k].second));
+    }
+
+    // The cell list over owned and ghost grains finds the same pairs, each under its lower id.
+    {
+      neighbor::GhostImages img{slabs.axis, slabs.periodic ? slabs.period : 0.0, halo.shift.data()};
+      neighbor::CellList cells;
+      neighbor::PairList list;
+      cells.build(p, d, c.skin, list, comm.size() > 1 ? &img : nullptr);  // one rank: the cells wrap
+      std::vector<std::pair<ident_t, ident_t>> found;
+      for (std::size_t k = 0; k < list.size(); ++k) {
+        const auto i = static_cast<std::size_t>(list.i[k]), j = static_cast<std::size_t>(list.j[k]);
+        check(p.id[i] < p.id[j], at + "a cell-list pair not under its lower id");
+        check(i < p.n_owned() || j < p.n_owned(), at + "a cell-list pair of two ghosts");
+        check(k == 0 || list.i[k] >= list.i[k - 1], at + "cell-list pairs not grouped by their first slot");
+        found.emplace_back(p.id[i], p.id[j]);
+      }
+      std::sort(found.begin(), found.end());
+      check(found == ref, at + "the cell list found " + std::to_string(found.size()) + " pairs, the reference has " +
+                              std::to_string(ref.size()));
     }
 
     // Bonds with an owned end see their partner.

@@ -12,15 +12,23 @@ namespace {
 constexpr int kMaxAxisCells = 1 << 20;  // caps one axis; the total is capped near 2 N below
 }  // namespace
 
-void CellList::bin(const state::ParticleStore& p, const Domain& d, real_t skin) {
-  const std::size_t n = p.n_owned();
+Vec3 CellList::binned_at(const state::ParticleStore& p, std::size_t k) const {
+  Vec3 x = p.x[k];
+  if (ghosts_ && k >= p.n_owned()) x[ghosts_->axis] += ghosts_->shift[k - p.n_owned()] * ghosts_->period;
+  return x;
+}
+
+void CellList::bin(const state::ParticleStore& p, const Domain& d_in, real_t skin, std::size_t n) {
+  Domain d = d_in;  // the axes the cells wrap: not the one the ghosts stand for
+  if (ghosts_) d.periodic[ghosts_->axis] = false;
   real_t r_max = 0;
   Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
   for (std::size_t k = 0; k < n; ++k) {
     r_max = std::max(r_max, p.radius[k]);
+    const Vec3 xk = binned_at(p, k);
     for (int a = 0; a < 3; ++a) {
-      lo[a] = std::min(lo[a], p.x[k][a]);
-      hi[a] = std::max(hi[a], p.x[k][a]);
+      lo[a] = std::min(lo[a], xk[a]);
+      hi[a] = std::max(hi[a], xk[a]);
     }
   }
   real_t edge = 2 * r_max + skin;
@@ -70,7 +78,7 @@ void CellList::bin(const state::ParticleStore& p, const Domain& d, real_t skin) 
   cell_start_.assign(static_cast<std::size_t>(ncell) + 1, 0);
   cell_of_particle_.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
-    const int c = cell_of(p.x[k]);
+    const int c = cell_of(binned_at(p, k));
     cell_of_particle_[k] = c;
     ++cell_start_[static_cast<std::size_t>(c) + 1];
   }
@@ -100,14 +108,17 @@ int CellList::cell_of(const Vec3& x) const {
 }
 
 std::vector<index_t> CellList::cell_order(const state::ParticleStore& p, const Domain& d, real_t skin) {
-  bin(p, d, skin);
+  ghosts_ = nullptr;
+  bin(p, d, skin, p.n_owned());
   std::vector<index_t> order(cell_items_.begin(), cell_items_.end());  // by cell, then by slot
   return order;
 }
 
-void CellList::build(const state::ParticleStore& p, const Domain& d, real_t skin, PairList& out) {
-  bin(p, d, skin);
-  const std::size_t n = p.n_owned();
+void CellList::build(const state::ParticleStore& p, const Domain& d, real_t skin, PairList& out,
+                     const GhostImages* ghosts) {
+  ghosts_ = ghosts;
+  const std::size_t n = ghosts ? p.size() : p.n_owned(), n_owned = p.n_owned();
+  bin(p, d, skin, n);
   // Unique neighbour offsets per axis (fewer than 3 cells along a periodic axis would otherwise
   // visit a cell twice).
   auto offsets = [&](int a, int c, int* list) {
@@ -153,6 +164,7 @@ void CellList::build(const state::ParticleStore& p, const Domain& d, real_t skin
                    ++s) {
                 const int jj = cell_items_[static_cast<std::size_t>(s)];
                 if (p.id[static_cast<std::size_t>(jj)] <= idi) continue;
+                if (ii >= n_owned && static_cast<std::size_t>(jj) >= n_owned) continue;  // two ghosts
                 const Vec3 dx = d.separation(xi, p.x[static_cast<std::size_t>(jj)]);
                 const real_t cut = ri + p.radius[static_cast<std::size_t>(jj)] + skin;
                 if (norm2(dx) < cut * cut) {
@@ -188,6 +200,7 @@ void CellList::build(const state::ParticleStore& p, const Domain& d, real_t skin
   std::vector<int>().swap(cell_of_particle_);
   std::vector<int>().swap(cell_items_);
   std::vector<int>().swap(cell_start_);
+  ghosts_ = nullptr;
 }
 
 std::vector<std::pair<ident_t, ident_t>> brute_force_pairs(const state::ParticleStore& p, const Domain& d,

@@ -18,6 +18,16 @@
 
 namespace granum::neighbor {
 
+// The image shifts of a store's ghosts (parallel/halo.hpp) along the decomposed axis: ghost k
+// (slot n_owned + k) is binned at x + shift[k] * period there, and that axis is not wrapped by the
+// cells (the ghosts stand for the images). A run on one rank has no ghosts and passes none: the
+// cells then wrap every periodic axis.
+struct GhostImages {
+  int axis = 0;
+  double period = 0;                   // [m]; 0 along a wall-bounded axis
+  const std::int8_t* shift = nullptr;  // per ghost
+};
+
 struct PairList {
   std::vector<index_t> i, j;  // slots; id[i] < id[j]
   std::size_t size() const { return i.size(); }
@@ -26,8 +36,11 @@ struct PairList {
 class CellList {
  public:
   // Builds the candidate pairs of the owned grains. Throws std::runtime_error when a periodic box
-  // is too short for the interaction range.
-  void build(const state::ParticleStore& p, const Domain& d, real_t skin, PairList& out);
+  // is too short for the interaction range. With `ghosts`, the store's ghosts take part too: every
+  // pair with an owned grain is listed once, under its grain of lower id (owned or ghost), and
+  // pairs of two ghosts are left out; without, the ghosts are ignored.
+  void build(const state::ParticleStore& p, const Domain& d, real_t skin, PairList& out,
+             const GhostImages* ghosts = nullptr);
 
   // Slots sorted by cell (then id), for reordering the store for locality.
   std::vector<index_t> cell_order(const state::ParticleStore& p, const Domain& d, real_t skin);
@@ -37,11 +50,13 @@ class CellList {
   void set_team(Team* t) { team_ = t; }                        // the threads of build(); none: the caller's alone
 
  private:
-  void bin(const state::ParticleStore& p, const Domain& d, real_t skin);
+  void bin(const state::ParticleStore& p, const Domain& d, real_t skin, std::size_t n);  // slots [0, n)
+  Vec3 binned_at(const state::ParticleStore& p, std::size_t k) const;                    // x, or a ghost's image
   int cell_of(const Vec3& x) const;
 
   std::size_t parallel_min_ = 4096;
   Team* team_ = nullptr;
+  const GhostImages* ghosts_ = nullptr;  // of the build in progress
   Vec3 origin_{};
   real_t edge_[3] = {1, 1, 1};
   int nc_[3] = {1, 1, 1};
