@@ -70,6 +70,7 @@ add_library(granum_core
   src/granum/parallel/local_comm.cpp
   src/granum/parallel/slabs.cpp
   src/granum/parallel/halo.cpp
+  src/granum/parallel/reduce.cpp
 )
 add_library(granum::core ALIAS granum_core)
 target_include_directories(granum_core PUBLIC src)

@@ -39,6 +39,12 @@ if(GRANUM_MPI)
     set_tests_properties(mpi_parallel_${np} PROPERTIES LABELS mpi TIMEOUT 300 ENVIRONMENT
       "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
   endforeach()
+  # `granum run` under mpirun is refused until the decomposition drives it (docs/parallel.md):
+  # exit 2 and no output folder, rather than N ranks writing the same one.
+  add_test(NAME mpi_run_refused COMMAND sh -c
+    "d=$(mktemp -d); ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe $<TARGET_FILE:granum> run ${PROJECT_SOURCE_DIR}/examples/oedometer/sample1.toml --out $d/run -q 2>$d/err; rc=$?; cat $d/err; grep -q 'one of 2 MPI ranks' $d/err && test $rc -eq 2 && test ! -e $d/run")
+  set_tests_properties(mpi_run_refused PROPERTIES LABELS mpi TIMEOUT 120 ENVIRONMENT
+    "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 else()
   add_test(NAME mpi_parallel COMMAND ${CMAKE_COMMAND} -E echo
            "mpi_parallel skipped: granum was built without MPI (install libopenmpi-dev, reconfigure)")

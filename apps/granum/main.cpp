@@ -1,6 +1,7 @@
 // The granum command line (docs/cli.md): run, check, restart, calibrate, plot, keys, --version.
 // Parsing only; the subcommands live in granum/app/commands.hpp and return the exit status.
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -8,6 +9,18 @@
 #include "granum/app/commands.hpp"
 #include "granum/calibrate/calibrate.hpp"
 #include "granum/calibrate/calibration_file.hpp"
+
+// The ranks this process was started as one of (mpirun's environment: OpenMPI, or a PMI launcher),
+// else 1. granum run is one process until the decomposition drives it (docs/parallel.md): N ranks
+// would each run the whole case into the same output folder.
+static long launched_ranks() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
+    if (const char* s = std::getenv(v)) {
+      const long n = std::strtol(s, nullptr, 10);
+      if (n > 1) return n;
+    }
+  return 1;
+}
 
 int main(int argc, char** argv) {
   using namespace granum::app;
@@ -56,8 +69,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
   calibrate->add_flag("--resume", ca.resume, "continue a stopped calibration in --out from its journal");
   calibrate->add_flag("--quiet,-q", ca.quiet, "no progress lines");
-  calibrate->add_flag("--check", ca.check,
-                      "validate the calibration file, the measured curves, the parameter keys and the case; run nothing");
+  calibrate->add_flag(
+      "--check", ca.check,
+      "validate the calibration file, the measured curves, the parameter keys and the case; run nothing");
 
   std::string keys_section;
   auto* keys = app.add_subcommand(
@@ -82,6 +96,15 @@ int main(int argc, char** argv) {
     return exit_input;
   }
   if (*seed_opt || *check_seed) a.seed = seed;
+  if ((*run || *restart) && launched_ranks() > 1) {
+    std::fprintf(stderr,
+                 "granum: started as one of %ld MPI ranks, but `granum run` and `restart` are one process for now "
+                 "(the domain decomposition is not yet driven by the run; docs/parallel.md): each rank would run "
+                 "the whole case into the same output folder. Start it without mpirun; use --threads for the "
+                 "cores of one machine.\n",
+                 launched_ranks());
+    return exit_input;
+  }
   if (*run) return cmd_run(a);
   if (*check) return cmd_check(a);
   if (*restart) return cmd_restart(a);

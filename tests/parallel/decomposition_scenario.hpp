@@ -10,7 +10,7 @@
 //  - each bond with an owned grain finds its partner on that rank (owned or ghost);
 //  - ghost refreshes carry the owners' new velocities;
 //  - after a rebalance the costs are shared out evenly.
-// Used by unit_parallel (in-process ranks) and mpi_parallel (MPI ranks).
+// Used by unit_parallel (in-process ranks) and mpi_parallel (MPI ranks), with run_sum_by_id below.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -23,6 +23,7 @@
 #include "granum/core/rng.hpp"
 #include "granum/neighbor/neighbor_list.hpp"
 #include "granum/parallel/halo.hpp"
+#include "granum/parallel/reduce.hpp"
 
 namespace granum::test {
 
@@ -204,6 +205,38 @@ inline std::vector<std::string> run_decomposition(parallel::Comm& comm, const De
     check(moved > 0 && ghosts > 0, "no grain migrated or no ghost was made: the scenario tests nothing");
     check(!slabs.periodic || seam > 0, "no ghost crossed the periodic seam");
   }
+  return fail;
+}
+
+// sum_by_id on this Comm against the serial loop over the same rows in id order: values over 32
+// orders of magnitude (the order of the additions shows in the bits), split among the ranks by a
+// hash, not by id ranges, and each rank's rows in reverse. The failures on this rank.
+inline std::vector<std::string> run_sum_by_id(parallel::Comm& comm) {
+  std::vector<std::string> fail;
+  const std::size_t n = 500;
+  std::vector<ident_t> ids(n);
+  std::vector<Vec3> v(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    ids[k] = static_cast<ident_t>(3 * k + 1);
+    for (int a = 0; a < 3; ++a)
+      v[k][a] = (uniform01(5, static_cast<std::uint64_t>(a), k) - 0.5) *
+                std::pow(10.0, 32 * uniform01(6, static_cast<std::uint64_t>(a), k) - 16);
+  }
+  Vec3 serial{}, reversed{};
+  for (std::size_t k = 0; k < n; ++k) serial += v[k];
+  for (std::size_t k = n; k-- > 0;) reversed += v[k];
+  if (serial.x == reversed.x && serial.y == reversed.y && serial.z == reversed.z)
+    fail.push_back("sum_by_id: the data does not tell one order from another");
+  std::vector<ident_t> my_ids;
+  std::vector<Vec3> my_v;
+  for (std::size_t k = n; k-- > 0;)
+    if (static_cast<int>(mix64(k) % static_cast<std::uint64_t>(comm.size())) == comm.rank()) {
+      my_ids.push_back(ids[k]);
+      my_v.push_back(v[k]);
+    }
+  const Vec3 s = parallel::sum_by_id(my_ids, my_v, comm);
+  if (!(s.x == serial.x && s.y == serial.y && s.z == serial.z))
+    fail.push_back("sum_by_id, rank " + std::to_string(comm.rank()) + ": not the bits of the serial sum in id order");
   return fail;
 }
 

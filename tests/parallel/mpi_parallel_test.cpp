@@ -36,6 +36,10 @@ int main(int argc, char** argv) {
         MPI_Abort(MPI_COMM_WORLD, 1);  // the other ranks would wait for this one
       }
     }
+    for (const auto& f : granum::test::run_sum_by_id(comm)) {
+      std::fprintf(stderr, "FAIL %d ranks, %s\n", comm.size(), f.c_str());
+      failed = 1;
+    }
     int any = 0;
     MPI_Allreduce(&failed, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
     if (comm.rank() == 0) std::printf("mpi_parallel on %d ranks: %s\n", comm.size(), any ? "FAILED" : "all passed");

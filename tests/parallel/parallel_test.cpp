@@ -110,3 +110,14 @@ TEST(Decomposition, AGrainRecordCarriesEveryArray) {
   EXPECT_THROW(b.add_records({a.record(2), a.record(2)}), std::invalid_argument) << "an id twice";
   EXPECT_EQ(b.n_owned(), 2u) << "a refused batch leaves the store as it was";
 }
+
+TEST(Decomposition, ASumByIdHasTheSerialBitsOnAnyRankCount) {
+  for (int ranks = 1; ranks <= 4; ++ranks) {
+    std::vector<std::vector<std::string>> fails(static_cast<std::size_t>(ranks));
+    granum::parallel::LocalComm::run(ranks, [&](granum::parallel::Comm& comm) {
+      fails[static_cast<std::size_t>(comm.rank())] = granum::test::run_sum_by_id(comm);
+    });
+    for (const auto& f : fails)
+      for (const auto& m : f) ADD_FAILURE() << ranks << " ranks, " << m;
+  }
+}
