@@ -81,7 +81,6 @@ if(GRANUM_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
   add_library(granum_mpi src/granum/parallel/mpi_comm.cpp)
   target_link_libraries(granum_mpi PUBLIC granum_core MPI::MPI_CXX)
-  target_compile_definitions(granum_mpi PUBLIC GRANUM_HAVE_MPI=1)
 endif()
 
 # I/O around the engine: ParaView output, checkpoints, particle import/export (src/granum/io).

@@ -26,6 +26,7 @@ granum_test(unit_team unit unit/team_test.cpp)
 granum_test(unit_pair_kernel_simd unit unit/pair_kernel_simd_test.cpp)
 target_link_libraries(unit_pair_kernel_simd PRIVATE hwy::hwy)
 granum_test(unit_drift_kernel_simd unit unit/drift_kernel_simd_test.cpp)
+target_link_libraries(unit_drift_kernel_simd PRIVATE hwy::hwy)
 granum_test(unit_parallel unit parallel/parallel_test.cpp)
 # The same scenarios on MPI ranks (label mpi), when built with MPI; else one test that says so.
 if(GRANUM_MPI)
@@ -42,7 +43,7 @@ if(GRANUM_MPI)
   # `granum run` under mpirun is refused until the decomposition drives it (docs/parallel.md):
   # exit 2 and no output folder, rather than N ranks writing the same one.
   add_test(NAME mpi_run_refused COMMAND sh -c
-    "d=$(mktemp -d); ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe $<TARGET_FILE:granum> run ${PROJECT_SOURCE_DIR}/examples/oedometer/sample1.toml --out $d/run -q 2>$d/err; rc=$?; cat $d/err; grep -q 'one of 2 MPI ranks' $d/err && test $rc -eq 2 && test ! -e $d/run")
+    "d=$(mktemp -d); ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe $<TARGET_FILE:granum> run ${PROJECT_SOURCE_DIR}/examples/oedometer/sample1.toml --out $d/run -q 2>$d/err; rc=$?; cat $d/err; grep -q 'one of 2 MPI ranks' $d/err && test $rc -eq 2 && test ! -e $d/run; ok=$?; rm -rf $d; exit $ok")
   set_tests_properties(mpi_run_refused PROPERTIES LABELS mpi TIMEOUT 120 ENVIRONMENT
     "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 else()
@@ -50,7 +51,6 @@ else()
            "mpi_parallel skipped: granum was built without MPI (install libopenmpi-dev, reconfigure)")
   set_tests_properties(mpi_parallel PROPERTIES LABELS mpi)
 endif()
-target_link_libraries(unit_drift_kernel_simd PRIVATE hwy::hwy)
 
 
 add_subdirectory(verify)

@@ -34,7 +34,25 @@ struct DecompositionCase {
   int grains = 600;
   int steps = 18;
   double r_min = 0.5e-3, r_max = 1e-3, skin = 0.2e-3;  // [m]
+  bool far_ghosts = false;                             // on 4 ranks, some ghosts must come from two ranks away
 };
+
+// The cases both tests run: a wall-bounded box, periodic along the cut axis, periodic in x, y and
+// z, and slabs thinner than the halo (7 mm on 4 ranks: slabs of about 1.75 mm under a 2.2 mm halo).
+inline std::vector<DecompositionCase> decomposition_cases() {
+  std::vector<DecompositionCase> cases(4);
+  cases[0].name = "wall-bounded box";
+  cases[1].name = "periodic x";
+  cases[1].periodic[0] = true;
+  cases[2].name = "periodic x, y, z";
+  cases[2].box = {24e-3, 12e-3, 12e-3};
+  cases[2].periodic[0] = cases[2].periodic[1] = cases[2].periodic[2] = true;
+  cases[3].name = "thin slabs";
+  cases[3].box = {7e-3, 6e-3, 6e-3};
+  cases[3].grains = 300;
+  cases[3].far_ghosts = true;
+  return cases;
+}
 
 // The failures seen on this rank (empty: all checks passed).
 inline std::vector<std::string> run_decomposition(parallel::Comm& comm, const DecompositionCase& c) {
@@ -85,8 +103,8 @@ inline std::vector<std::string> run_decomposition(parallel::Comm& comm, const De
   parallel::Slabs slabs;
   slabs.cut.assign(static_cast<std::size_t>(comm.size()) + 1, 0.0);
   slabs.cut.front() = -1e300;
-  slabs.cut.back() = 1e300;                      // everything on the last rank until the first balance
-  std::int64_t moved = 0, ghosts = 0, seam = 0;  // that the scenario exercises what it checks
+  slabs.cut.back() = 1e300;                               // everything on the last rank until the first balance
+  std::int64_t moved = 0, ghosts = 0, seam = 0, far = 0;  // that the scenario exercises what it checks
   for (int step = 0; step < c.steps; ++step) {
     for (std::size_t k = 0; k < n; ++k) move(x[k], k, step);
     for (std::size_t k = 0; k < p.n_owned(); ++k) move(p.x[k], static_cast<std::size_t>(p.id[k]), step);
@@ -135,6 +153,10 @@ inline std::vector<std::string> run_decomposition(parallel::Comm& comm, const De
     check(halo.shift.size() == p.n_ghosts(), at + "one image shift per ghost");
     ghosts += static_cast<std::int64_t>(p.n_ghosts());
     for (auto sh : halo.shift) seam += sh != 0;
+    for (int r = 0; r < comm.size(); ++r)
+      if (r < comm.rank() - 1 || r > comm.rank() + 1)
+        far += static_cast<std::int64_t>(halo.from[static_cast<std::size_t>(r) + 1] -
+                                         halo.from[static_cast<std::size_t>(r)]);
 
     // Pairs: the rank's N^2 search against the reference's.
     std::vector<std::pair<ident_t, ident_t>> local;
@@ -201,9 +223,11 @@ inline std::vector<std::string> run_decomposition(parallel::Comm& comm, const De
   moved = comm.sum(moved);
   ghosts = comm.sum(ghosts);
   seam = comm.sum(seam);
+  far = comm.sum(far);
   if (comm.size() > 1) {
     check(moved > 0 && ghosts > 0, "no grain migrated or no ghost was made: the scenario tests nothing");
     check(!slabs.periodic || seam > 0, "no ghost crossed the periodic seam");
+    check(!c.far_ghosts || comm.size() < 4 || far > 0, "no ghost came from two ranks away");
   }
   return fail;
 }

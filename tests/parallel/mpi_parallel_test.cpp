@@ -13,18 +13,7 @@ int main(int argc, char** argv) {
   int failed = 0;
   {
     granum::parallel::MpiComm comm;
-    using granum::test::DecompositionCase;
-    std::vector<DecompositionCase> cases(4);
-    cases[0].name = "wall-bounded box";
-    cases[1].name = "periodic x";
-    cases[1].periodic[0] = true;
-    cases[2].name = "periodic x, y, z";
-    cases[2].box = {24e-3, 12e-3, 12e-3};
-    cases[2].periodic[0] = cases[2].periodic[1] = cases[2].periodic[2] = true;
-    cases[3].name = "thin slabs";
-    cases[3].box = {9e-3, 8e-3, 6e-3};
-    cases[3].grains = 400;
-    for (const auto& c : cases) {
+    for (const auto& c : granum::test::decomposition_cases()) {
       try {
         for (const auto& f : granum::test::run_decomposition(comm, c)) {
           std::fprintf(stderr, "FAIL %d ranks, %s\n", comm.size(), f.c_str());

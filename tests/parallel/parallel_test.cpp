@@ -22,35 +22,13 @@ void on_ranks(const DecompositionCase& c) {
 }
 }  // namespace
 
-TEST(Decomposition, WallBoundedBox) {
-  DecompositionCase c;
-  c.name = "wall-bounded box";
-  on_ranks(c);
-}
+TEST(Decomposition, WallBoundedBox) { on_ranks(granum::test::decomposition_cases()[0]); }
 
-TEST(Decomposition, PeriodicAlongTheCutAxis) {
-  DecompositionCase c;
-  c.name = "periodic x";
-  c.periodic[0] = true;
-  on_ranks(c);
-}
+TEST(Decomposition, PeriodicAlongTheCutAxis) { on_ranks(granum::test::decomposition_cases()[1]); }
 
-TEST(Decomposition, PeriodicEverywhere) {
-  DecompositionCase c;
-  c.name = "periodic x, y, z";
-  c.box = {24e-3, 12e-3, 12e-3};
-  c.periodic[0] = c.periodic[1] = c.periodic[2] = true;
-  on_ranks(c);
-}
+TEST(Decomposition, PeriodicEverywhere) { on_ranks(granum::test::decomposition_cases()[2]); }
 
-TEST(Decomposition, SlabsThinnerThanTheHalo) {
-  // 4 ranks on 9 mm: slabs of 2.25 mm under a 2.2 mm halo, so ghosts reach past the next rank
-  DecompositionCase c;
-  c.name = "thin slabs";
-  c.box = {9e-3, 8e-3, 6e-3};
-  c.grains = 400;
-  on_ranks(c);
-}
+TEST(Decomposition, SlabsThinnerThanTheHalo) { on_ranks(granum::test::decomposition_cases()[3]); }
 
 TEST(Decomposition, APeriodicAxisTooShortForItsSlabsIsRefused) {
   // 2 ranks on a period of 7 mm with a 2.2 mm halo: rank 0 would need two images of one grain

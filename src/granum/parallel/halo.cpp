@@ -57,17 +57,15 @@ Halo build_halo(state::ParticleStore& p, const Slabs& s, double width, Comm& com
       const int r0 = s.owner(std::max(ci - width, lo)), r1 = s.owner(ci + width);
       for (int r = r0; r <= r1; ++r) {
         if (r == me && img == 0) continue;
+        auto too_short = [&](const char* why) {
+          return std::runtime_error("the periodic length " + std::to_string(s.period) + " m along axis " +
+                                    std::to_string(s.axis) + " is too short for " + std::to_string(ranks) +
+                                    " slabs and a halo of " + std::to_string(width) + " m: a rank would " + why +
+                                    "; use fewer ranks");
+        };
         for (const auto& [rr, ii] : to)
-          if (rr == r)
-            throw std::runtime_error("the periodic length " + std::to_string(s.period) + " m along axis " +
-                                     std::to_string(s.axis) + " is too short for " + std::to_string(ranks) +
-                                     " slabs and a halo of " + std::to_string(width) +
-                                     " m: a rank would need two images of one grain; use fewer ranks");
-        if (r == me)
-          throw std::runtime_error("the periodic length " + std::to_string(s.period) + " m along axis " +
-                                   std::to_string(s.axis) + " is too short for " + std::to_string(ranks) +
-                                   " slabs and a halo of " + std::to_string(width) +
-                                   " m: a rank would see its own grains across the seam; use fewer ranks");
+          if (rr == r) throw too_short("need two images of one grain");
+        if (r == me) throw too_short("see its own grains across the seam");
         to.emplace_back(r, img);
       }
     }
