@@ -55,6 +55,7 @@ add_library(granum_core
   src/granum/sim/drift_kernel_simd.cpp
   src/granum/sim/bond_forces.cpp
   src/granum/sim/critical_step.cpp
+  src/granum/sim/decomposition.cpp
   src/granum/generate/size_distribution.cpp
   src/granum/generate/insertion.cpp
   src/granum/generate/pour.cpp

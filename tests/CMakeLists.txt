@@ -28,6 +28,8 @@ target_link_libraries(unit_pair_kernel_simd PRIVATE hwy::hwy)
 granum_test(unit_drift_kernel_simd unit unit/drift_kernel_simd_test.cpp)
 target_link_libraries(unit_drift_kernel_simd PRIVATE hwy::hwy)
 granum_test(unit_parallel unit parallel/parallel_test.cpp)
+# A decomposed Simulation on 1 to 4 in-process ranks against the serial run, bit for bit.
+granum_test(verify_decomposed_simulation verify parallel/simulation_ranks_test.cpp)
 # The same scenarios on MPI ranks (label mpi), when built with MPI; else one test that says so.
 if(GRANUM_MPI)
   add_executable(mpi_parallel parallel/mpi_parallel_test.cpp)
@@ -39,6 +41,16 @@ if(GRANUM_MPI)
     # OpenMPI refuses root unless told; CI runs as root in a throw-away machine.
     set_tests_properties(mpi_parallel_${np} PROPERTIES LABELS mpi TIMEOUT 300 ENVIRONMENT
       "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  endforeach()
+  # A decomposed Simulation over MPI ranks against the serial run, bit for bit.
+  add_executable(mpi_decomposed_simulation parallel/mpi_simulation_test.cpp)
+  target_link_libraries(mpi_decomposed_simulation PRIVATE granum_mpi)
+  target_include_directories(mpi_decomposed_simulation PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  foreach(np 1 2 3 4)
+    add_test(NAME mpi_decomposed_simulation_${np} COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np}
+                                                          --oversubscribe $<TARGET_FILE:mpi_decomposed_simulation>)
+    set_tests_properties(mpi_decomposed_simulation_${np} PROPERTIES LABELS mpi TIMEOUT 300 ENVIRONMENT
+      "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
   endforeach()
   # `granum run` under mpirun is refused until the decomposition drives it (docs/parallel.md):
   # exit 2 and no output folder, rather than N ranks writing the same one.

@@ -18,6 +18,8 @@ std::int64_t Simulation::create_bonds(const BondParams& params, real_t gap_toler
   if (!(gap_tolerance >= 0) || !std::isfinite(gap_tolerance))
     throw std::invalid_argument("bond gap_tolerance = " + std::to_string(gap_tolerance) +
                                 ": expected a finite value >= 0 [m]");
+  if (decomposed())  // its cell list holds the owned grains alone: bonds are made before set_comm
+    throw std::logic_error("Simulation::create_bonds: make the bonds before the run is decomposed (set_comm)");
   if (!prepared_) prepare();
   // Candidates within R_i + R_j + range, from a cell list of its own (the contact one keeps its
   // skin and its rows).
@@ -78,7 +80,7 @@ void Simulation::set_external_force(ident_t id, const Vec3& f) {
 // Slots from ids after any reorder (called at the end of rebuild() and after a creation). A bond
 // whose grain is gone is marked broken with mode `removed`.
 void Simulation::resolve_bonds() {
-  const std::size_t n = p_.n_owned();
+  const std::size_t n = p_.n_owned(), n_all = p_.size();  // a bond's partner may be a ghost
   ext_.clear();
   if (!ext_by_id_.empty()) {
     ext_.assign(n, {});
@@ -94,10 +96,10 @@ void Simulation::resolve_bonds() {
   bonds_.t_i.resize(m);
   bonds_.t_j.resize(m);
   if (m == 0) return;
-  bonds_.start.assign(n + 1, 0);
+  bonds_.start.assign(n_all + 1, 0);
   for (std::size_t r = 0; r < m; ++r) {
-    const index_t i = p_.slot_of(bonds_.id_i[r]), j = p_.slot_of(bonds_.id_j[r]);
-    const bool here = i >= 0 && j >= 0 && static_cast<std::size_t>(i) < n && static_cast<std::size_t>(j) < n;
+    const index_t i = any_slot_of(bonds_.id_i[r]), j = any_slot_of(bonds_.id_j[r]);
+    const bool here = i >= 0 && j >= 0;
     bonds_.i[r] = here ? i : -1;
     bonds_.j[r] = here ? j : -1;
     if (!here && bonds_.intact[r]) {
@@ -110,8 +112,8 @@ void Simulation::resolve_bonds() {
     ++bonds_.start[static_cast<std::size_t>(i) + 1];
     ++bonds_.start[static_cast<std::size_t>(j) + 1];
   }
-  for (std::size_t k = 0; k < n; ++k) bonds_.start[k + 1] += bonds_.start[k];
-  bonds_.refs.resize(static_cast<std::size_t>(bonds_.start[n]));
+  for (std::size_t k = 0; k < n_all; ++k) bonds_.start[k + 1] += bonds_.start[k];
+  bonds_.refs.resize(static_cast<std::size_t>(bonds_.start[n_all]));
   std::vector<std::int64_t> fill(bonds_.start.begin(), bonds_.start.end() - 1);
   for (std::size_t r = 0; r < m; ++r) {
     if (!bonds_.intact[r]) continue;
@@ -124,7 +126,7 @@ void Simulation::resolve_bonds() {
     const auto r = static_cast<std::size_t>(ref >> 1);
     return (ref & 1) ? bonds_.id_i[r] : bonds_.id_j[r];
   };
-  for (std::size_t k = 0; k < n; ++k)
+  for (std::size_t k = 0; k < n_all; ++k)
     std::sort(bonds_.refs.begin() + bonds_.start[k], bonds_.refs.begin() + bonds_.start[k + 1],
               [&](std::int64_t a, std::int64_t b) { return partner(a) < partner(b); });
 }
@@ -135,42 +137,58 @@ void Simulation::bond_forces(bool increment) {
   const real_t dt = increment ? cfg_.dt : 0;
   const Domain dom = cfg_.domain;
   const std::int64_t step_no = step_ + 1;  // the step this evaluation completes
-  team_->for_shares(m, loop_min(), [&](int, std::size_t lo, std::size_t hi) {
-    for (std::size_t r = lo; r < hi; ++r) {
-      if (!bonds_.intact[r]) continue;
-      const auto i = static_cast<std::size_t>(bonds_.i[r]), j = static_cast<std::size_t>(bonds_.j[r]);
-      const Vec3 d = dom.separation(p_.x[j], p_.x[i]);  // x_i - x_j
-      const real_t dist = norm(d);
-      if (dist == 0) continue;  // coincident centres: no normal; keep the loads as they are
-      const bb::BondKinematics k =
-          bb::bond_kinematics(d, dist, p_.radius[i], p_.radius[j], p_.v[i], p_.v[j], p_.omega[i], p_.omega[j], dt);
-      const bb::Section sec = bb::section_of(bonds_.rb[r]);
-      bb::BondLoad& ld = bonds_.load[r];
-      bb::update(ld, k, sec, bonds_.kn[r], bonds_.ks[r], dt);
-      if (increment) {
-        const bb::BreakMode mode = bb::breakage(bb::stress(ld, sec), bonds_.sigma_c[r], bonds_.tau_c[r],
-                                                static_cast<bb::Criterion>(bonds_.criterion[r]));
-        if (mode != bb::BreakMode::none) {
-          // Gone for good (P&C): from this step on the pair interacts by contact only. The loads at
-          // the break stay in the row for output.
-          bonds_.intact[r] = 0;
-          bonds_.mode[r] = static_cast<std::uint8_t>(mode);
-          bonds_.break_step[r] = step_no;
-          bonds_.f[r] = bonds_.t_i[r] = bonds_.t_j[r] = {};
-          continue;
+  // the longest intact bond, which a decomposed run's halo must span (sim/decomposition.cpp)
+  bond_reach_ = team_->reduce<real_t>(
+      m, loop_min(), real_t{0},
+      [&](std::size_t lo, std::size_t hi) {
+        real_t reach = 0;
+        for (std::size_t r = lo; r < hi; ++r) {
+          if (!bonds_.intact[r]) continue;
+          const auto i = static_cast<std::size_t>(bonds_.i[r]), j = static_cast<std::size_t>(bonds_.j[r]);
+          const Vec3 d = dom.separation(p_.x[j], p_.x[i]);  // x_i - x_j
+          const real_t dist = norm(d);
+          reach = std::max(reach, dist);
+          if (dist == 0) continue;  // coincident centres: no normal; keep the loads as they are
+          const bb::BondKinematics k =
+              bb::bond_kinematics(d, dist, p_.radius[i], p_.radius[j], p_.v[i], p_.v[j], p_.omega[i], p_.omega[j], dt);
+          const bb::Section sec = bb::section_of(bonds_.rb[r]);
+          bb::BondLoad& ld = bonds_.load[r];
+          bb::update(ld, k, sec, bonds_.kn[r], bonds_.ks[r], dt);
+          if (increment) {
+            const bb::BreakMode mode = bb::breakage(bb::stress(ld, sec), bonds_.sigma_c[r], bonds_.tau_c[r],
+                                                    static_cast<bb::Criterion>(bonds_.criterion[r]));
+            if (mode != bb::BreakMode::none) {
+              // Gone for good (P&C): from this step on the pair interacts by contact only. The loads at
+              // the break stay in the row for output.
+              bonds_.intact[r] = 0;
+              bonds_.mode[r] = static_cast<std::uint8_t>(mode);
+              bonds_.break_step[r] = step_no;
+              bonds_.f[r] = bonds_.t_i[r] = bonds_.t_j[r] = {};
+              continue;
+            }
+          }
+          const bb::BondForce bf = bb::forces(ld, k);
+          bonds_.f[r] = bf.f;
+          bonds_.t_i[r] = bf.t_i;
+          bonds_.t_j[r] = bf.t_j;
         }
-      }
-      const bb::BondForce bf = bb::forces(ld, k);
-      bonds_.f[r] = bf.f;
-      bonds_.t_i[r] = bf.t_i;
-      bonds_.t_j[r] = bf.t_j;
-    }
-  });
+        return reach;
+      },
+      [](real_t a, real_t b) { return a < b ? b : a; });
+}
+
+// A bond row this rank reports (counts, energy, outputs): every row of a serial run; in a
+// decomposed one the rows whose first grain it owns, and those it kept when that grain was removed
+// here, so that each bond is reported by one rank.
+bool Simulation::reports_bond(std::size_t r) const {
+  if (!decomposed()) return true;
+  return (r < bond_orphan_.size() && bond_orphan_[r]) || p_.slot_of(bonds_.id_i[r]) >= 0;
 }
 
 BondCounts Simulation::bond_counts() const {
   BondCounts c;
   for (std::size_t r = 0; r < bonds_.size(); ++r) {
+    if (!reports_bond(r)) continue;
     if (bonds_.intact[r]) {
       ++c.intact;
       continue;
@@ -193,7 +211,7 @@ BondCounts Simulation::bond_counts() const {
 real_t Simulation::bond_energy() const {
   real_t e = 0;
   for (std::size_t r = 0; r < bonds_.size(); ++r)
-    if (bonds_.intact[r])
+    if (bonds_.intact[r] && reports_bond(r))
       e += bb::elastic_energy(bonds_.load[r], bb::section_of(bonds_.rb[r]), bonds_.kn[r], bonds_.ks[r]);
   return e;
 }

@@ -127,6 +127,32 @@ struct BondTable {
   }
 };
 
+// One bond row as a whole, to send to another rank with its grains (sim/decomposition.cpp).
+struct BondRecord {
+  ident_t id_i = -1, id_j = -1;
+  real_t kn = 0, ks = 0, rb = 0, sigma_c = 0, tau_c = 0;
+  contact::bond::BondLoad load;
+  Vec3 f, t_i, t_j;
+  std::int64_t break_step = -1;
+  std::uint8_t criterion = 0, intact = 1, mode = 0;
+};
+
+inline BondRecord record(const BondTable& t, std::size_t r) {
+  return {t.id_i[r], t.id_j[r], t.kn[r],  t.ks[r],         t.rb[r],        t.sigma_c[r], t.tau_c[r], t.load[r],
+          t.f[r],    t.t_i[r],  t.t_j[r], t.break_step[r], t.criterion[r], t.intact[r],  t.mode[r]};
+}
+
+inline void push_record(BondTable& t, const BondRecord& b) {
+  t.push_back(b.id_i, b.id_j, b.kn, b.ks, b.rb, b.sigma_c, b.tau_c, static_cast<contact::bond::Criterion>(b.criterion));
+  t.load.back() = b.load;
+  t.f.back() = b.f;
+  t.t_i.back() = b.t_i;
+  t.t_j.back() = b.t_j;
+  t.break_step.back() = b.break_step;
+  t.intact.back() = b.intact;
+  t.mode.back() = b.mode;
+}
+
 // Broken bonds by mode.
 struct BondCounts {
   std::int64_t intact = 0, tension = 0, shear = 0, removed = 0;

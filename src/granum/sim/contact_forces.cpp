@@ -51,7 +51,12 @@ constexpr SimdPairLaw simd_law() {
 
 void Simulation::rebuild() {
   if (!prepared_) prepare();
-  const std::size_t n = p_.n_owned();
+  const bool reorder = cfg_.reorder_every > 0 && diag_.rebuilds % cfg_.reorder_every == 0;
+  // A decomposed run first sends the rows' histories and the bonds to the grains' new owners (into
+  // the pending lists), migrates the grains and builds the halo (sim/decomposition.cpp).
+  if (decomposed()) redistribute(reorder);
+  // n owned grains; n_all with the ghosts, which may be the first grain of a row (never both)
+  const std::size_t n = p_.n_owned(), n_all = p_.size();
 
   // History of touching rows, keyed by ids; from a checkpoint on the first rebuild after restore.
   // The keys point into old_h / old_wh: the rows' own history columns, taken over (no copy), or
@@ -59,7 +64,7 @@ void Simulation::rebuild() {
   std::vector<PairKey> old;
   std::vector<WallKey> old_w;
   HistoryColumns old_h = pc_.hist.layout(), old_wh = wc_.hist.layout();
-  if (!pending_pairs_.empty() || !pending_walls_.empty()) {
+  if (pending_) {
     old_h.resize(pending_pairs_.size());
     old_wh.resize(pending_walls_.size());
     old.reserve(pending_pairs_.size());
@@ -76,6 +81,7 @@ void Simulation::rebuild() {
     }
     pending_pairs_.clear();
     pending_walls_.clear();
+    pending_ = false;
   } else {
     std::size_t touching = 0, touching_w = 0;
     for (auto t : pc_.touching) touching += t;
@@ -102,15 +108,16 @@ void Simulation::rebuild() {
   std::sort(old_w.begin(), old_w.end(),
             [](const WallKey& x, const WallKey& y) { return x.a != y.a ? x.a < y.a : x.w < y.w; });
 
-  if (cfg_.reorder_every > 0 && diag_.rebuilds % cfg_.reorder_every == 0 && n > 0)
-    p_.permute(cells_.cell_order(p_, cfg_.domain, skin_));
+  if (reorder && n > 0 && !decomposed()) p_.permute(cells_.cell_order(p_, cfg_.domain, skin_));
 
   // The candidate pairs become the rows' slots: no second copy of the list is kept; their first
   // slots (row_i) only until the row lists are made.
   std::vector<index_t> row_i;
   {
     neighbor::PairList candidates;
-    cells_.build(p_, cfg_.domain, skin_, candidates);
+    const neighbor::GhostImages images{dec_.slabs.axis, dec_.slabs.periodic ? dec_.slabs.period : 0,
+                                       halo_.shift.data()};
+    cells_.build(p_, cfg_.domain, skin_, candidates, decomposed() ? &images : nullptr);
     row_i = std::move(candidates.i);
     pc_.j = std::move(candidates.j);
   }
@@ -120,17 +127,17 @@ void Simulation::rebuild() {
     throw std::runtime_error("too many contact candidates (" + std::to_string(m) + ") for one process");
   // Rows by first grain (the candidates come grouped so); then the first slots are dropped, before
   // the rows are made.
-  pc_.first.assign(n + 1, 0);
+  pc_.first.assign(n_all + 1, 0);
   for (std::size_t r = 0; r < m; ++r) {
     if (r > 0 && row_i[r] < row_i[r - 1])
       throw std::logic_error("rebuild: candidate pairs not grouped by their first grain");
     ++pc_.first[static_cast<std::size_t>(row_i[r]) + 1];
   }
-  for (std::size_t k = 0; k < n; ++k) pc_.first[k + 1] += pc_.first[k];
+  for (std::size_t k = 0; k < n_all; ++k) pc_.first[k + 1] += pc_.first[k];
   std::vector<index_t>().swap(row_i);
   pc_.hist.resize(m);  // the forces after the old history is freed
   pc_.touching.assign(m, 0);
-  team_->for_shares(n, loop_min(), [&](int, std::size_t lo, std::size_t hi) {
+  team_->for_shares(n_all, loop_min(), [&](int, std::size_t lo, std::size_t hi) {
     for (std::size_t i = lo; i < hi; ++i)
       for (auto r = static_cast<std::size_t>(pc_.first[i]); r < static_cast<std::size_t>(pc_.first[i + 1]); ++r) {
         const ident_t id_i = p_.id[i], id_j = p_.id[static_cast<std::size_t>(pc_.j[r])];
@@ -155,13 +162,13 @@ void Simulation::rebuild() {
 
   // The gather lists of the rows where a grain is second, each in order of the partner's id: the
   // first grains' rows are appended in that order.
-  pc_.start.assign(n + 1, 0);
+  pc_.start.assign(n_all + 1, 0);
   for (std::size_t r = 0; r < m; ++r) ++pc_.start[static_cast<std::size_t>(pc_.j[r]) + 1];
-  for (std::size_t k = 0; k < n; ++k) pc_.start[k + 1] += pc_.start[k];
+  for (std::size_t k = 0; k < n_all; ++k) pc_.start[k + 1] += pc_.start[k];
   pc_.refs.resize(m);
   {
     std::vector<std::int32_t> fill(pc_.start.begin(), pc_.start.end() - 1);
-    for (const index_t slot : p_.by_id()) {
+    for (const index_t slot : decomposed() ? all_by_id_ : p_.by_id()) {
       const auto i = static_cast<std::size_t>(slot);
       for (auto r = static_cast<std::size_t>(pc_.first[i]); r < static_cast<std::size_t>(pc_.first[i + 1]); ++r)
         pc_.refs[static_cast<std::size_t>(fill[static_cast<std::size_t>(pc_.j[r])]++)] = static_cast<std::int32_t>(r);
@@ -219,8 +226,8 @@ void Simulation::rebuild() {
     return wc_.w[ua] != wc_.w[ub] ? wc_.w[ua] < wc_.w[ub] : wc_.id[ua] < wc_.id[ub];
   });
 
-  uniform_material_ = n > 0 ? p_.material[0] : -1;
-  for (std::size_t k = 1; k < n && uniform_material_ >= 0; ++k)
+  uniform_material_ = n_all > 0 ? p_.material[0] : -1;
+  for (std::size_t k = 1; k < n_all && uniform_material_ >= 0; ++k)
     if (p_.material[k] != uniform_material_) uniform_material_ = -1;
   keep_positions();
   wall_at_rebuild_.resize(nw);
@@ -294,6 +301,8 @@ void Simulation::split_shares() {
       sum += cost(k);
     }
   }
+  pair_at_ = grain_at_;  // the rows of ghost first grains go with the last share
+  pair_at_.back() = p_.size();
   wall_at_.resize(static_cast<std::size_t>(parts) + 1);
   for (std::size_t t = 0; t <= static_cast<std::size_t>(parts); ++t) {
     const std::size_t g = grain_at_[t];
@@ -314,7 +323,7 @@ void Simulation::pair_forces() {
   const real_t dt = cfg_.dt;
   const Domain dom = cfg_.domain;
   const Vec3 grav = cfg_.gravity;
-  const std::size_t n = p_.n_owned();
+  const std::size_t n = p_.size();     // owned grains and ghosts: rows of a ghost first grain too
   constexpr std::size_t kChunk = 256;  // rows whose first slots and torques on i wait in buffers (7 KB)
   real_t max_ratio = 0;
   contact::dispatch(cfg_.law, [&]<class Law>() {
@@ -368,7 +377,7 @@ void Simulation::pair_forces() {
       rows.dt = dt;
       rows.dom = dom;
     }
-    max_ratio = max_over(n, grain_at_, [&](std::size_t lo, std::size_t hi) {
+    max_ratio = max_over(n, pair_at_, [&](std::size_t lo, std::size_t hi) {
       real_t ratio = 0;
       if (lo >= hi) return ratio;
       Vec3 t_i[kChunk];
@@ -496,7 +505,12 @@ void Simulation::wall_forces() {
   });
   diag_.max_overlap_ratio = max_ratio;
 
-  // Wall totals in (wall, id) order: exact reproducibility of servo inputs (ARCHITECTURE.md).
+  // Wall totals in (wall, id) order: exact reproducibility of servo inputs (ARCHITECTURE.md); over
+  // all ranks' rows in a decomposed run.
+  if (decomposed()) {
+    reduce_wall_totals();
+    return;
+  }
   for (auto& w : walls_) {
     w.force = {};
     w.torque = {};

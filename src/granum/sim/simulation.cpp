@@ -39,6 +39,25 @@ int Simulation::add_wall(const walls::Wall& w) {
 }
 
 ident_t Simulation::add_particle(const state::ParticleInit& init) {
+  if (decomposed()) {
+    // Every rank makes this call; the rank that owns the position keeps the grain (before the first
+    // cut: the rank of its id), and all take the same id.
+    const ident_t id = init.id >= 0 ? init.id : p_.next_id();
+    const int owner = slabs_cut_ ? dec_.slabs.owner(init.x[dec_.slabs.axis]) : static_cast<int>(id % comm_->size());
+    if (prepared_ && init.radius < r_min_) prepared_ = false;
+    if (prepared_ && init.radius > r_max_) prepared_ = false;
+    need_rebuild_ = true;
+    if (owner != comm_->rank()) {
+      p_.set_next_id(std::max(p_.next_id(), id + 1));
+      return id;
+    }
+    hold_rows_by_id();  // adding drops the ghosts, which the rows refer to
+    state::ParticleInit g = init;
+    g.id = id;
+    p_.add(g, materials_[init.material].density);
+    sort_all_by_id();
+    return id;
+  }
   const ident_t id = p_.add(init, materials_[init.material].density);
   need_rebuild_ = true;
   if (prepared_ && init.radius < r_min_) prepared_ = false;
@@ -52,6 +71,10 @@ void Simulation::remove_particles(const std::vector<ident_t>& ids) {
     if (s >= 0) slots.push_back(s);
   }
   if (slots.empty()) return;
+  if (decomposed()) {
+    remove_owned(ids, slots);
+    return;
+  }
   // The rows keep their slots valid until the rebuild that need_rebuild_ asks for: the survivors'
   // slots move down (ParticleStore::remove keeps the order), a row with a removed side ends as a
   // separated pair (its history goes with the grain). The rebuild reads the rows' keys from the
@@ -125,8 +148,16 @@ void Simulation::prepare() {
           pairs_[static_cast<std::size_t>(walls_[w].material * nm + m)];
   wall_pair_table_simd_ = simd_pair_table(wall_pairs_);
   r_min_ = std::numeric_limits<real_t>::max();
-  for (std::size_t k = 0; k < p_.n_owned(); ++k) r_min_ = std::min(r_min_, p_.radius[k]);
-  if (p_.n_owned() == 0) r_min_ = 0;
+  r_max_ = 0;
+  for (std::size_t k = 0; k < p_.n_owned(); ++k) {
+    r_min_ = std::min(r_min_, p_.radius[k]);
+    r_max_ = std::max(r_max_, p_.radius[k]);
+  }
+  if (decomposed()) {  // of all ranks (every rank prepares at the same call)
+    r_min_ = comm_->min(r_min_);
+    r_max_ = comm_->max(r_max_);
+  }
+  if (r_min_ == std::numeric_limits<real_t>::max()) r_min_ = 0;
   skin_ = cfg_.skin > 0 ? cfg_.skin : 0.2 * r_min_;
   // the thread count of the caller's OpenMP setting (--threads), as an OpenMP loop here would use
   if (team_->size() != omp_get_max_threads()) {
@@ -147,7 +178,9 @@ void Simulation::step() {
   const real_t moved = first_half();  // half kick, drift, rotate, periodic wrap
   const auto t2 = PhaseClock::now();
   auto t3 = t2;
-  if (neighbor_update_due(moved)) {
+  const bool due = decomposed() ? any_rank(neighbor_update_due(moved)) : neighbor_update_due(moved);
+  if (!due && decomposed()) refresh_ghosts();  // a rebuild brings them anew
+  if (due) {
     rebuild();  // neighbour list and rows, history kept by id key
     t3 = PhaseClock::now();
     ++times_.rebuilds;
@@ -254,10 +287,15 @@ bool Simulation::neighbor_update_due(real_t moved) const {
 }
 
 // The half kick itself is done per grain inside gather(true), in its pass over the grains.
-void Simulation::check_step(real_t vmax2, int bad) const {
+void Simulation::check_step(real_t vmax2, int bad) {
+  const bool overlap = diag_.max_overlap_ratio > cfg_.max_overlap;
+  const bool fast = std::sqrt(vmax2) * cfg_.dt > cfg_.max_step_travel * r_min_;
+  // A decomposed run stops on every rank together, each naming its own worst grains.
+  if (decomposed() && !any_rank(bad || overlap || fast)) return;
   if (bad) blow_up("a position or velocity is not finite (NaN or inf)");
-  if (diag_.max_overlap_ratio > cfg_.max_overlap) blow_up("overlap above max_overlap");
-  if (std::sqrt(vmax2) * cfg_.dt > cfg_.max_step_travel * r_min_) blow_up("a grain moves too far in one step");
+  if (overlap) blow_up("overlap above max_overlap");
+  if (fast) blow_up("a grain moves too far in one step");
+  if (decomposed()) blow_up("a grain of another rank blew up (its report comes from that rank)");
 }
 
 void Simulation::blow_up(const std::string& what) const {
@@ -349,8 +387,10 @@ real_t Simulation::max_speed() const {
 }
 
 std::int64_t Simulation::contact_count() const {
+  // the rows of owned first grains: a pair counted on the rank of its lower id (the only one serially)
+  const std::size_t end = pc_.first.size() > p_.n_owned() ? static_cast<std::size_t>(pc_.first[p_.n_owned()]) : 0;
   std::int64_t c = 0;
-  for (auto t : pc_.touching) c += t;
+  for (std::size_t r = 0; r < end; ++r) c += pc_.touching[r];
   return c;
 }
 
@@ -366,9 +406,9 @@ real_t Simulation::coordination_number() const {
 
 std::vector<Simulation::SavedPairHistory> Simulation::saved_pair_history() const {
   // restored but not yet stepped: the contact rows are not built yet, the history waits here
-  if (!pending_pairs_.empty() || !pending_walls_.empty()) return pending_pairs_;
+  if (pending_) return pending_pairs_;
   std::vector<SavedPairHistory> out;
-  for (std::size_t k = 0; k + 1 < pc_.first.size(); ++k)
+  for (std::size_t k = 0; k + 1 < pc_.first.size() && k < p_.n_owned(); ++k)
     for (auto r = static_cast<std::size_t>(pc_.first[k]); r < static_cast<std::size_t>(pc_.first[k + 1]); ++r)
       if (pc_.touching[r]) out.push_back({p_.id[k], p_.id[static_cast<std::size_t>(pc_.j[r])], pc_.hist.get(r)});
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.a != b.a ? a.a < b.a : a.b < b.b; });
@@ -376,7 +416,7 @@ std::vector<Simulation::SavedPairHistory> Simulation::saved_pair_history() const
 }
 
 std::vector<Simulation::SavedWallHistory> Simulation::saved_wall_history() const {
-  if (!pending_pairs_.empty() || !pending_walls_.empty()) return pending_walls_;  // as above
+  if (pending_) return pending_walls_;  // as above
   std::vector<SavedWallHistory> out;
   for (std::size_t r = 0; r < wc_.size(); ++r)
     if (wc_.touching[r]) out.push_back({wc_.id[r], wc_.w[r], wc_.hist.get(r)});
@@ -387,6 +427,7 @@ std::vector<Simulation::SavedWallHistory> Simulation::saved_wall_history() const
 void Simulation::restore_history(std::vector<SavedPairHistory> pairs, std::vector<SavedWallHistory> walls) {
   pending_pairs_ = std::move(pairs);
   pending_walls_ = std::move(walls);
+  pending_ = true;
   need_rebuild_ = true;
   forces_valid_ = true;  // the checkpoint carries the forces of its last step
 }

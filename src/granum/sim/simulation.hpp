@@ -9,6 +9,9 @@
 #include "granum/core/domain.hpp"
 #include "granum/core/team.hpp"
 #include "granum/neighbor/neighbor_list.hpp"
+#include "granum/parallel/comm.hpp"
+#include "granum/parallel/halo.hpp"
+#include "granum/parallel/slabs.hpp"
 #include "granum/sim/bond_table.hpp"
 #include "granum/sim/contact_table.hpp"
 #include "granum/sim/drift_kernel_simd.hpp"
@@ -39,6 +42,20 @@ struct SimulationConfig {
   // the first half step (drift_kernel_simd.hpp); bitwise the results of the scalar loops, which
   // tests compare them with (false runs the scalar loops, as GRANUM_SIMD=off does).
   bool simd = true;
+  // A decomposed run (set_comm) cuts its slabs anew at a rebuild when the largest rank's cost
+  // exceeds the mean by this factor [-], >= 1 (parallel/slabs.hpp).
+  real_t rebalance_threshold = 1.1;
+};
+
+// Where a decomposed run stands (sim/decomposition.cpp): its slabs, the imbalance at the last
+// rebuild (largest rank cost over the mean) and how often the slabs were cut.
+struct DecompositionState {
+  int ranks = 1;
+  parallel::Slabs slabs;
+  double imbalance = 1;
+  double halo_width = 0;  // [m]
+  std::int64_t rebalances = 0;
+  std::int64_t migrated = 0;  // grains that left this rank, all rebuilds together
 };
 
 struct Diagnostics {
@@ -75,6 +92,16 @@ class Simulation {
 
   // Forces the next step to rebuild the neighbour list (after grains were moved by hand).
   void invalidate_neighbors() { need_rebuild_ = true; }
+
+  // Runs this simulation as one rank of a decomposed run over `comm` (docs/parallel.md). Every rank
+  // has built the same simulation (grains, walls, bonds, histories); each keeps one block of the
+  // grains, and the first rebuild cuts balanced slabs and moves every grain to its owner. From then
+  // on every rank makes the same calls with the same arguments (a grain added or removed, a wall,
+  // a force), and each applies what concerns its own grains. One rank (or nullptr) is the serial
+  // run. The caller keeps comm alive.
+  void set_comm(parallel::Comm* comm);
+  bool decomposed() const { return comm_ != nullptr && comm_->size() > 1; }
+  const DecompositionState& decomposition() const { return dec_; }
 
   void step();
   void run(std::int64_t steps) {
@@ -181,10 +208,10 @@ class Simulation {
   bool neighbor_update_due(real_t moved) const;
   void pair_forces();
   void wall_forces();
-  void bond_forces(bool increment);              // increment: advance the bonds over dt (else only rotate)
-  void resolve_bonds();                          // slots of bond rows and external forces, gather lists
-  void gather(bool kick);                        // kick: and second_half (half kick, blow-up checks), in one pass
-  void check_step(real_t vmax2, int bad) const;  // second_half's blow-up checks
+  void bond_forces(bool increment);        // increment: advance the bonds over dt (else only rotate)
+  void resolve_bonds();                    // slots of bond rows and external forces, gather lists
+  void gather(bool kick);                  // kick: and second_half (half kick, blow-up checks), in one pass
+  void check_step(real_t vmax2, int bad);  // second_half's blow-up checks
   // The loops of a step share out when the case has parallel_min grains (all or none of them: a
   // thread should read what it wrote), else the caller runs them alone.
   std::size_t loop_min() const {
@@ -196,6 +223,21 @@ class Simulation {
     return team_->reduce<real_t>(n, shares, loop_min(), real_t{0}, f, [](real_t a, real_t b) { return a < b ? b : a; });
   }
   [[noreturn]] void blow_up(const std::string& what) const;
+  // A decomposed run (sim/decomposition.cpp): at a rebuild, the rows' histories and bonds sent to
+  // the grains' new owners, migration, the store's reorder and the halo; each step, the ghosts'
+  // motion, the rebuild decision, the wall totals and the blow-up checks over all ranks.
+  void redistribute(bool reorder);
+  void hold_rows_by_id();
+  void remove_owned(
+      const std::vector<ident_t>& ids,
+      const std::vector<index_t>& slots);  // the touching rows' histories into the pending lists; the rows cleared
+  void refresh_ghosts();
+  void reduce_wall_totals();
+  bool any_rank(bool mine);
+  // Every slot, owned and ghost, in increasing id (the order the gather lists are filled in).
+  void sort_all_by_id();
+  index_t any_slot_of(ident_t id) const;  // owned or ghost slot of an id, or -1
+  bool reports_bond(std::size_t r) const;
 
   state::MaterialTable materials_;
   SimulationConfig cfg_;
@@ -242,6 +284,17 @@ class Simulation {
   std::vector<Vec3> ext_;                            // per slot; empty when there are none
   std::vector<SavedPairHistory> pending_pairs_;
   std::vector<SavedWallHistory> pending_walls_;
+  bool pending_ = false;  // the next rebuild takes the histories from the pending lists, not the rows
+  // decomposed run
+  parallel::Comm* comm_ = nullptr;
+  DecompositionState dec_;
+  parallel::Halo halo_;
+  bool slabs_cut_ = false;
+  real_t r_max_ = 0;                       // largest radius of all ranks [m]
+  real_t bond_reach_ = 0;                  // longest intact bond (centre distance) at its last evaluation [m]
+  std::vector<index_t> all_by_id_;         // owned and ghost slots by id
+  std::vector<std::uint8_t> bond_orphan_;  // per bond row: its first grain was removed here (this rank keeps it)
+  std::vector<std::size_t> pair_at_;       // grain_at_ with the ghosts (rows of a ghost first grain) in the last share
 };
 
 }  // namespace granum::sim

@@ -1,0 +1,250 @@
+// The cases of the decomposed-Simulation tests (verify_decomposed_simulation on in-process ranks,
+// mpi_decomposed_simulation on MPI ranks): each builds the same Simulation on every rank; its
+// outcome (every grain's record by id, the walls, the contact and bond counts) is compared bit for
+// bit with the serial run of the same case.
+#pragma once
+#include <omp.h>
+
+#include <algorithm>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "granum/core/rng.hpp"
+#include "helpers.hpp"
+
+namespace granum::test {
+
+struct Outcome {
+  std::map<ident_t, state::GrainRecord> grains;
+  std::vector<walls::Wall> walls;
+  std::int64_t contacts = 0, wall_contacts = 0, migrated = 0, ghosts = 0;
+  std::int64_t sampled = 0;  // pair contacts summed over every 100th step
+  sim::BondCounts bonds;
+};
+
+using Build = std::unique_ptr<sim::Simulation> (*)();
+// What a case does to its simulation after `step` steps (every 100), the same call on every rank.
+using Act = void (*)(sim::Simulation&, int step);
+
+inline void collect(const sim::Simulation& s, Outcome& o) {
+  const auto& p = s.particles();
+  for (std::size_t k = 0; k < p.n_owned(); ++k) o.grains[p.id[k]] = p.record(k);
+  o.contacts += s.contact_count();
+  o.wall_contacts += s.wall_contact_count();
+  o.migrated += s.decomposition().migrated;
+  o.ghosts += static_cast<std::int64_t>(p.n_ghosts());
+  const sim::BondCounts b = s.bond_counts();
+  o.bonds.intact += b.intact;
+  o.bonds.tension += b.tension;
+  o.bonds.shear += b.shear;
+  o.bonds.removed += b.removed;
+}
+
+// steps, with the pair contacts summed every 100 steps
+inline std::int64_t run_sampled(sim::Simulation& s, int steps, Act act) {
+  std::int64_t c = 0;
+  for (int k = 0; k < steps; k += 100) {
+    s.run(std::min(100, steps - k));
+    c += s.contact_count();
+    if (act) act(s, k + 100);
+  }
+  return c;
+}
+
+inline Outcome serial(Build build, int steps, Act act) {
+  omp_set_num_threads(1);
+  auto s = build();
+  Outcome o;
+  o.sampled = run_sampled(*s, steps, act);
+  collect(*s, o);
+  o.walls = s->walls();
+  return o;
+}
+
+template <class T>
+bool same_bits(const T& a, const T& b) {
+  return std::memcmp(&a, &b, sizeof(T)) == 0;
+}
+
+// What differs between the serial outcome and a decomposed one (empty: bitwise the same).
+inline std::vector<std::string> differences(const Outcome& ref, const Outcome& got) {
+  std::vector<std::string> out;
+  auto differ = [&](bool same, const std::string& what) {
+    if (!same) out.push_back(what);
+  };
+  differ(got.grains.size() == ref.grains.size(), "grains lost or doubled: " + std::to_string(got.grains.size()) +
+                                                     " instead of " + std::to_string(ref.grains.size()));
+  int bad = 0;
+  for (const auto& [id, g] : ref.grains) {
+    const auto it = got.grains.find(id);
+    if (it == got.grains.end()) {
+      if (bad++ < 3) out.push_back("grain " + std::to_string(id) + " is missing");
+      continue;
+    }
+    const state::GrainRecord& h = it->second;
+    const bool ok = same_bits(g.x, h.x) && same_bits(g.v, h.v) && same_bits(g.omega, h.omega) && same_bits(g.q, h.q) &&
+                    same_bits(g.force, h.force) && same_bits(g.torque, h.torque) && g.contacts == h.contacts;
+    if (!ok && bad++ < 3) {
+      std::ostringstream s;
+      s.precision(17);
+      s << "grain " << id << " differs: x " << g.x.x << " " << g.x.y << " " << g.x.z << " vs " << h.x.x << " " << h.x.y
+        << " " << h.x.z << ", |dF| " << norm(g.force - h.force);
+      out.push_back(s.str());
+    }
+  }
+  differ(bad == 0, std::to_string(bad) + " grains differ");
+  differ(got.walls.size() == ref.walls.size(), "another wall count");
+  for (std::size_t w = 0; w < ref.walls.size() && w < got.walls.size(); ++w) {
+    differ(same_bits(ref.walls[w].force, got.walls[w].force), "force on wall " + std::to_string(w));
+    differ(same_bits(ref.walls[w].torque, got.walls[w].torque), "torque on wall " + std::to_string(w));
+    differ(ref.walls[w].contacts == got.walls[w].contacts, "contacts on wall " + std::to_string(w));
+  }
+  auto count = [&](std::int64_t a, std::int64_t b, const char* what) {
+    differ(a == b, std::string(what) + ": " + std::to_string(b) + " instead of " + std::to_string(a));
+  };
+  count(ref.contacts, got.contacts, "pair contacts");
+  count(ref.sampled, got.sampled, "pair contacts over the run");
+  count(ref.wall_contacts, got.wall_contacts, "wall contacts");
+  count(ref.bonds.intact, got.bonds.intact, "intact bonds");
+  count(ref.bonds.tension, got.bonds.tension, "bonds broken in tension");
+  count(ref.bonds.shear, got.bonds.shear, "bonds broken in shear");
+  count(ref.bonds.removed, got.bonds.removed, "bonds of removed grains");
+  return out;
+}
+
+// Random grains without overlap in [lo, hi], radii in [r0, r1], random velocity and spin.
+inline void scatter(sim::Simulation& s, int n, Vec3 lo, Vec3 hi, real_t r0, real_t r1, real_t speed,
+                    std::uint64_t seed) {
+  CounterRng rng{seed, 1, 0};
+  std::vector<Vec3> xs;
+  std::vector<real_t> rs;
+  while (static_cast<int>(xs.size()) < n) {
+    const real_t r = rng.uniform(r0, r1);
+    const Vec3 x{rng.uniform(lo.x + r, hi.x - r), rng.uniform(lo.y + r, hi.y - r), rng.uniform(lo.z + r, hi.z - r)};
+    bool free = true;
+    for (std::size_t k = 0; k < xs.size() && free; ++k) free = norm(x - xs[k]) > r + rs[k];
+    if (!free) continue;
+    xs.push_back(x);
+    rs.push_back(r);
+    const Vec3 v{rng.uniform(-speed, speed), rng.uniform(-speed, speed), rng.uniform(-speed, speed)};
+    const Vec3 w{rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-50, 50)};
+    s.add_particle({static_cast<ident_t>(xs.size() - 1), r, 0, x, v, w});
+  }
+}
+
+// 400 grains of 1 to 1.5 mm fall into a box of five planes, 20 x 20 mm: Hertz-Mindlin + cdt (the
+// vector kernel), cut along the height, through which the grains fall and settle.
+inline std::unique_ptr<sim::Simulation> pour() {
+  state::MaterialTable mt;
+  mt.add(test::material(5e7, 0.3, 2500, 0.5, 0.5, 0.05));
+  mt.add(test::rigid(0.5, 0.5, 0.05));
+  sim::SimulationConfig cfg;
+  cfg.law = contact::ContactLawConfig::preset("hertz_mindlin");
+  cfg.dt = 1e-5;
+  cfg.parallel_min = 0;
+  auto s = std::make_unique<sim::Simulation>(mt, cfg);
+  constexpr real_t L = 0.02;
+  s->add_wall(test::plane({0, 0, 0}, {0, 0, 1}));
+  s->add_wall(test::plane({0, 0, 0}, {1, 0, 0}));
+  s->add_wall(test::plane({L, 0, 0}, {-1, 0, 0}));
+  s->add_wall(test::plane({0, 0, 0}, {0, 1, 0}));
+  s->add_wall(test::plane({0, L, 0}, {0, -1, 0}));
+  scatter(*s, 400, {0, 0, 0}, {L, L, 0.07}, 1e-3, 1.5e-3, 0.5, 7);
+  for (std::size_t k = 0; k < s->particles().n_owned(); ++k) s->particles().v[k].z -= 1.0;
+  return s;
+}
+
+// 520 grains (solid fraction 0.35) in a box periodic along x, y and z, 40 x 16 x 16 mm, colliding: the linear law (the
+// scalar rows), cut along the periodic x, so pairs and ghosts cross the seam.
+inline std::unique_ptr<sim::Simulation> periodic_gas() {
+  state::MaterialTable mt;
+  mt.add(test::material(1e7, 0.3, 2500, 0.3, 0.4, 0.02));
+  sim::SimulationConfig cfg;
+  cfg.law = contact::ContactLawConfig::preset("linear");
+  cfg.dt = 1e-5;
+  cfg.gravity = {};
+  cfg.parallel_min = 0;
+  cfg.domain.lo = {0, 0, 0};
+  cfg.domain.hi = {0.04, 0.016, 0.016};
+  cfg.domain.periodic[0] = cfg.domain.periodic[1] = cfg.domain.periodic[2] = true;
+  auto s = std::make_unique<sim::Simulation>(mt, cfg);
+  scatter(*s, 520, {0, 0, 0}, {0.04, 0.016, 0.016}, 1e-3, 1.4e-3, 1.5, 11);
+  return s;
+}
+
+// A bonded bar of 12 x 3 x 3 touching grains (1 mm), spun and stretched so that bonds break, in
+// free space, cut along its length: bonds span the cuts, break on the ranks of both grains, and
+// their grains fly apart across them.
+inline std::unique_ptr<sim::Simulation> bonded_bar() {
+  state::MaterialTable mt;
+  mt.add(test::material(1e8, 0.3, 2500, 0.5, 0.3, 0));
+  sim::SimulationConfig cfg;
+  cfg.law = contact::ContactLawConfig::preset("linear");
+  cfg.dt = 5e-7;
+  cfg.gravity = {};
+  cfg.parallel_min = 0;
+  auto s = std::make_unique<sim::Simulation>(mt, cfg);
+  constexpr real_t R = 1e-3;
+  ident_t id = 0;
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) {
+        const Vec3 x{2 * R * i, 2 * R * j, 2 * R * k};
+        // stretched along x and spun about z: the ends pull apart
+        const Vec3 v{1.6 * (i - 5.5) / 5.5, -0.6 * (i - 5.5) / 5.5, 0.1 * (j - 1)};
+        s->add_particle({id++, R, 0, x, v, {0, 0, 40.0 * (k - 1)}});
+      }
+  sim::BondParams b;
+  b.kn = 2e11;
+  b.ks = 1e11;
+  b.lambda = 0.8;
+  b.tensile = {sim::StrengthKind::weibull, 1.5e6, 3};
+  b.shear = {sim::StrengthKind::weibull, 2e6, 3};
+  b.seed = 5;
+  s->create_bonds(b, 1e-6);
+  return s;
+}
+
+// The pour loses every ninth grain at step 2000 and gains 30 grains above the box at step 2500.
+inline void pour_act(sim::Simulation& s, int step) {
+  if (step == 2000) {
+    std::vector<ident_t> ids;
+    for (ident_t id = 4; id < 400; id += 9) ids.push_back(id);
+    s.remove_particles(ids);
+  }
+  if (step == 2500) {
+    CounterRng rng{13, 2, 0};
+    for (int k = 0; k < 30; ++k) {
+      const Vec3 x{0.002 + 0.004 * (k % 5), 0.003 + 0.007 * ((k / 5) % 3), 0.08 + 0.005 * (k / 15)};
+      s.add_particle({-1, rng.uniform(1e-3, 1.5e-3), 0, x, {0, 0, -0.5}, {}});
+    }
+  }
+}
+
+// The bar loses every tenth grain at step 1500: their bonds end as removed.
+inline void bar_act(sim::Simulation& s, int step) {
+  if (step != 1500) return;
+  std::vector<ident_t> ids;
+  for (ident_t id = 3; id < 108; id += 10) ids.push_back(id);
+  s.remove_particles(ids);
+}
+
+struct SimulationCase {
+  const char* name;
+  Build build;
+  int steps;
+  Act act;
+};
+
+inline const std::vector<SimulationCase>& simulation_cases() {
+  static const std::vector<SimulationCase> v{{"pour", &pour, 4000, &pour_act},
+                                             {"periodic gas", &periodic_gas, 3000, nullptr},
+                                             {"bonded bar", &bonded_bar, 3000, &bar_act}};
+  return v;
+}
+
+}  // namespace granum::test
