@@ -1,6 +1,6 @@
 // The cases of verify_decomposed_simulation (tests/parallel/simulation_cases.hpp) over MPI ranks
 // (MpiComm), one process a rank, under mpiexec on 1 to 4 ranks (label mpi). Every rank also runs
-// the serial case by itself, and rank 0 compares the gathered outcome of the decomposed run with
+// the serial case by itself and compares the gathered grains, the walls and the statistics with
 // it, bit for bit. The exit code is 1 when anything differs.
 #include <mpi.h>
 
@@ -13,34 +13,23 @@ using namespace granum;
 
 namespace {
 
-// The outcome of every rank gathered by id (records, counts), walls from rank 0.
-test::Outcome gather(const sim::Simulation& s, std::int64_t sampled, parallel::Comm& comm, std::size_t& records) {
+// The grains of every rank gathered by id, with the migration and ghost counts; the walls and the
+// statistics (over all ranks already) as this rank has them.
+test::Outcome gather(const sim::Simulation& s, parallel::Comm& comm, std::size_t& records) {
   test::Outcome mine;
   test::collect(s, mine);
   parallel::Bytes b;
   parallel::Writer w(b);
-  w.put(sampled);
-  w.put(mine.contacts);
-  w.put(mine.wall_contacts);
   w.put(mine.migrated);
   w.put(mine.ghosts);
-  w.put(mine.bonds);
   for (const auto& [id, g] : mine.grains) w.put(g);
   test::Outcome all;
   all.walls = s.walls();
   records = 0;
   for (const parallel::Bytes& m : comm.allgather(b)) {
     parallel::Reader rd(m);
-    all.sampled += rd.get<std::int64_t>();
-    all.contacts += rd.get<std::int64_t>();
-    all.wall_contacts += rd.get<std::int64_t>();
     all.migrated += rd.get<std::int64_t>();
     all.ghosts += rd.get<std::int64_t>();
-    const auto bc = rd.get<sim::BondCounts>();
-    all.bonds.intact += bc.intact;
-    all.bonds.tension += bc.tension;
-    all.bonds.shear += bc.shear;
-    all.bonds.removed += bc.removed;
     while (!rd.done()) {
       const auto g = rd.get<state::GrainRecord>();
       all.grains.emplace(g.id, g);
@@ -63,16 +52,19 @@ int main(int argc, char** argv) {
         const test::Outcome ref = test::serial(c.build, c.steps, c.act);
         auto s = c.build();
         s->set_comm(&comm);
-        const std::int64_t sampled = test::run_sampled(*s, c.steps, c.act);
+        const std::vector<test::Stats> series = test::run_sampled(*s, c.steps, c.act);
+        const test::Stats end = test::stats_of(*s);
         std::size_t records = 0;
-        const test::Outcome got = gather(*s, sampled, comm, records);
-        if (comm.rank() == 0) {
+        test::Outcome got = gather(*s, comm, records);
+        got.series = series;
+        got.stats = end;
+        {
           std::vector<std::string> fails = test::differences(ref, got);
           if (records != got.grains.size()) fails.push_back("a grain is owned by two ranks");
           if (comm.size() > 1 && got.migrated == 0) fails.push_back("no grain crossed a cut");
           if (comm.size() > 1 && got.ghosts == 0) fails.push_back("no ghosts");
           for (const auto& f : fails) {
-            std::fprintf(stderr, "FAIL %d ranks, %s: %s\n", comm.size(), c.name, f.c_str());
+            std::fprintf(stderr, "FAIL %d ranks, %s, rank %d: %s\n", comm.size(), c.name, comm.rank(), f.c_str());
             failed = 1;
           }
         }

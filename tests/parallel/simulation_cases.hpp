@@ -18,48 +18,66 @@
 
 namespace granum::test {
 
-struct Outcome {
-  std::map<ident_t, state::GrainRecord> grains;
-  std::vector<walls::Wall> walls;
-  std::int64_t contacts = 0, wall_contacts = 0, migrated = 0, ghosts = 0;
-  std::int64_t sampled = 0;  // pair contacts summed over every 100th step
+// The run's statistics, which are over all ranks (collective) in a decomposed run: every rank must
+// hold the serial bits.
+struct Stats {
+  std::int64_t grains = 0, contacts = 0, wall_contacts = 0;
+  real_t kinetic = 0, rotational = 0, bond_energy = 0, coordination = 0, max_speed = 0, rayleigh = 0;
   sim::BondCounts bonds;
+};
+
+inline Stats stats_of(const sim::Simulation& s) {
+  Stats t;
+  t.grains = s.grain_count();
+  t.contacts = s.contact_count();
+  t.wall_contacts = s.wall_contact_count();
+  t.kinetic = s.kinetic_energy();
+  t.rotational = s.rotational_energy();
+  t.bond_energy = s.bond_energy();
+  t.coordination = s.coordination_number();
+  t.max_speed = s.max_speed();
+  t.rayleigh = s.rayleigh_step();
+  t.bonds = s.bond_counts();
+  return t;
+}
+
+struct Outcome {
+  std::map<ident_t, state::GrainRecord> grains;  // every rank's owned grains
+  std::vector<walls::Wall> walls;
+  Stats stats;                // at the end
+  std::vector<Stats> series;  // every 100 steps
+  std::int64_t migrated = 0, ghosts = 0;
 };
 
 using Build = std::unique_ptr<sim::Simulation> (*)();
 // What a case does to its simulation after `step` steps (every 100), the same call on every rank.
 using Act = void (*)(sim::Simulation&, int step);
 
+// This rank's grains, and its share of the migration and ghost counts.
 inline void collect(const sim::Simulation& s, Outcome& o) {
   const auto& p = s.particles();
   for (std::size_t k = 0; k < p.n_owned(); ++k) o.grains[p.id[k]] = p.record(k);
-  o.contacts += s.contact_count();
-  o.wall_contacts += s.wall_contact_count();
   o.migrated += s.decomposition().migrated;
   o.ghosts += static_cast<std::int64_t>(p.n_ghosts());
-  const sim::BondCounts b = s.bond_counts();
-  o.bonds.intact += b.intact;
-  o.bonds.tension += b.tension;
-  o.bonds.shear += b.shear;
-  o.bonds.removed += b.removed;
 }
 
-// steps, with the pair contacts summed every 100 steps
-inline std::int64_t run_sampled(sim::Simulation& s, int steps, Act act) {
-  std::int64_t c = 0;
+// steps, with the statistics every 100 steps
+inline std::vector<Stats> run_sampled(sim::Simulation& s, int steps, Act act) {
+  std::vector<Stats> series;
   for (int k = 0; k < steps; k += 100) {
     s.run(std::min(100, steps - k));
-    c += s.contact_count();
+    series.push_back(stats_of(s));
     if (act) act(s, k + 100);
   }
-  return c;
+  return series;
 }
 
 inline Outcome serial(Build build, int steps, Act act) {
   omp_set_num_threads(1);
   auto s = build();
   Outcome o;
-  o.sampled = run_sampled(*s, steps, act);
+  o.series = run_sampled(*s, steps, act);
+  o.stats = stats_of(*s);
   collect(*s, o);
   o.walls = s->walls();
   return o;
@@ -103,16 +121,34 @@ inline std::vector<std::string> differences(const Outcome& ref, const Outcome& g
     differ(same_bits(ref.walls[w].torque, got.walls[w].torque), "torque on wall " + std::to_string(w));
     differ(ref.walls[w].contacts == got.walls[w].contacts, "contacts on wall " + std::to_string(w));
   }
-  auto count = [&](std::int64_t a, std::int64_t b, const char* what) {
-    differ(a == b, std::string(what) + ": " + std::to_string(b) + " instead of " + std::to_string(a));
+  auto stats = [&](const Stats& x, const Stats& y, const std::string& when) {
+    auto count = [&](std::int64_t u, std::int64_t v, const char* what) {
+      differ(u == v, std::string(what) + when + ": " + std::to_string(v) + " instead of " + std::to_string(u));
+    };
+    auto value = [&](real_t u, real_t v, const char* what) {
+      std::ostringstream m;
+      m.precision(17);
+      m << what << when << ": " << v << " instead of " << u;
+      differ(same_bits(u, v), m.str());
+    };
+    count(x.grains, y.grains, "grains");
+    count(x.contacts, y.contacts, "pair contacts");
+    count(x.wall_contacts, y.wall_contacts, "wall contacts");
+    count(x.bonds.intact, y.bonds.intact, "intact bonds");
+    count(x.bonds.tension, y.bonds.tension, "bonds broken in tension");
+    count(x.bonds.shear, y.bonds.shear, "bonds broken in shear");
+    count(x.bonds.removed, y.bonds.removed, "bonds of removed grains");
+    value(x.kinetic, y.kinetic, "kinetic energy");
+    value(x.rotational, y.rotational, "rotational energy");
+    value(x.bond_energy, y.bond_energy, "bond energy");
+    value(x.coordination, y.coordination, "coordination number");
+    value(x.max_speed, y.max_speed, "largest speed");
+    value(x.rayleigh, y.rayleigh, "Rayleigh step");
   };
-  count(ref.contacts, got.contacts, "pair contacts");
-  count(ref.sampled, got.sampled, "pair contacts over the run");
-  count(ref.wall_contacts, got.wall_contacts, "wall contacts");
-  count(ref.bonds.intact, got.bonds.intact, "intact bonds");
-  count(ref.bonds.tension, got.bonds.tension, "bonds broken in tension");
-  count(ref.bonds.shear, got.bonds.shear, "bonds broken in shear");
-  count(ref.bonds.removed, got.bonds.removed, "bonds of removed grains");
+  stats(ref.stats, got.stats, " at the end");
+  differ(ref.series.size() == got.series.size(), "another number of samples");
+  for (std::size_t k = 0; k < ref.series.size() && k < got.series.size() && out.size() < 12; ++k)
+    stats(ref.series[k], got.series[k], " at step " + std::to_string(100 * (k + 1)));
   return out;
 }
 

@@ -18,7 +18,8 @@ using test::Outcome;
 
 namespace {
 
-// ranks in-process ranks of `threads` threads each; the walls of every rank must agree.
+// ranks in-process ranks of `threads` threads each; the walls and statistics of every rank must
+// agree (they are over all ranks).
 Outcome decomposed(const test::SimulationCase& c, int ranks, int threads, std::vector<std::string>& fails) {
   Outcome o;
   std::mutex m;
@@ -26,14 +27,25 @@ Outcome decomposed(const test::SimulationCase& c, int ranks, int threads, std::v
     omp_set_num_threads(threads);
     auto s = c.build();
     s->set_comm(&comm);
-    const std::int64_t sampled = test::run_sampled(*s, c.steps, c.act);
+    const std::vector<test::Stats> series = test::run_sampled(*s, c.steps, c.act);
+    const test::Stats end = test::stats_of(*s);
     const std::lock_guard<std::mutex> lock(m);
-    o.sampled += sampled;
     test::collect(*s, o);
-    if (o.walls.empty()) o.walls = s->walls();
+    if (o.walls.empty()) {
+      o.walls = s->walls();
+      o.stats = end;
+      o.series = series;
+    }
+    const std::string me = "rank " + std::to_string(comm.rank());
     for (std::size_t w = 0; w < o.walls.size(); ++w)
       if (!test::same_bits(o.walls[w].force, s->walls()[w].force))
-        fails.push_back("rank " + std::to_string(comm.rank()) + " has another force on wall " + std::to_string(w));
+        fails.push_back(me + " has another force on wall " + std::to_string(w));
+    if (!test::same_bits(o.stats, end)) fails.push_back(me + " has other statistics at the end");
+    for (std::size_t k = 0; k < series.size() && k < o.series.size(); ++k)
+      if (!test::same_bits(o.series[k], series[k])) {
+        fails.push_back(me + " has other statistics at step " + std::to_string(100 * (k + 1)));
+        break;
+      }
   });
   return o;
 }
@@ -60,24 +72,26 @@ Outcome check_on_ranks(const test::SimulationCase& c) {
 
 TEST(DecomposedSimulation, APourIntoABoxIsTheSerialRunOnOneToFourRanks) {
   const Outcome ref = check_on_ranks(test::simulation_cases()[0]);
-  EXPECT_GT(ref.wall_contacts, 20) << "the pour never reached the floor";
-  EXPECT_GT(ref.contacts, 100) << "too few contacts to test anything";
+  EXPECT_GT(ref.stats.wall_contacts, 20) << "the pour never reached the floor";
+  EXPECT_GT(ref.stats.contacts, 100) << "too few contacts to test anything";
   EXPECT_EQ(ref.grains.size(), 400u - 44u + 30u) << "grains removed and added";
 }
 
 TEST(DecomposedSimulation, ACollidingPeriodicGasIsTheSerialRunOnOneToFourRanks) {
   const Outcome ref = check_on_ranks(test::simulation_cases()[1]);
-  EXPECT_GT(ref.sampled, 100) << "too few collisions to test anything";
+  std::int64_t sampled = 0;
+  for (const auto& st : ref.series) sampled += st.contacts;
+  EXPECT_GT(sampled, 100) << "too few collisions to test anything";
 }
 
 TEST(DecomposedSimulation, ABondedBarThatBreaksIsTheSerialRunOnOneToFourRanks) {
   const Outcome ref = check_on_ranks(test::simulation_cases()[2]);
   std::printf("bonded bar: %lld intact, %lld broken in tension, %lld in shear, %lld removed\n",
-              static_cast<long long>(ref.bonds.intact), static_cast<long long>(ref.bonds.tension),
-              static_cast<long long>(ref.bonds.shear), static_cast<long long>(ref.bonds.removed));
-  EXPECT_GT(ref.bonds.intact, 10) << "the bar fell apart entirely";
-  EXPECT_GT(ref.bonds.tension + ref.bonds.shear, 10) << "too few bonds broke to test breakage across ranks";
-  EXPECT_GT(ref.bonds.removed, 5) << "the removed grains took no bonds with them";
+              static_cast<long long>(ref.stats.bonds.intact), static_cast<long long>(ref.stats.bonds.tension),
+              static_cast<long long>(ref.stats.bonds.shear), static_cast<long long>(ref.stats.bonds.removed));
+  EXPECT_GT(ref.stats.bonds.intact, 10) << "the bar fell apart entirely";
+  EXPECT_GT(ref.stats.bonds.tension + ref.stats.bonds.shear, 10) << "too few bonds broke to test breakage across ranks";
+  EXPECT_GT(ref.stats.bonds.removed, 5) << "the removed grains took no bonds with them";
 }
 
 TEST(DecomposedSimulation, BondsAreMadeBeforeTheRunIsDecomposed) {

@@ -53,6 +53,10 @@ std::int64_t Simulation::create_bonds(const BondParams& params, real_t gap_toler
                      draw_strength(params.tensile, params.seed, kTensileStream, a, b),
                      draw_strength(params.shear, params.seed, kShearStream, a, b), params.criterion);
   }
+  // One table in key order, however many creations: sums over bonds in table order are then the
+  // same on any rank count (a decomposed run keeps its rows so).
+  std::vector<std::uint8_t> no_flags;
+  sort_by_key(bonds_, no_flags);
   resolve_bonds();
   return static_cast<std::int64_t>(add.size());
 }
@@ -205,14 +209,41 @@ BondCounts Simulation::bond_counts() const {
         break;
     }
   }
+  if (decomposed()) {
+    const std::vector<std::int64_t> all =
+        comm_->sum(std::vector<std::int64_t>{c.intact, c.tension, c.shear, c.removed});
+    c = {all[0], all[1], all[2], all[3]};
+  }
   return c;
 }
 
+// Summed in key order (the table's, sim/bond_table.hpp); over all ranks, the rows of every rank
+// gathered and summed in that order.
 real_t Simulation::bond_energy() const {
+  auto energy = [&](std::size_t r) {
+    return bb::elastic_energy(bonds_.load[r], bb::section_of(bonds_.rb[r]), bonds_.kn[r], bonds_.ks[r]);
+  };
   real_t e = 0;
+  if (!decomposed()) {
+    for (std::size_t r = 0; r < bonds_.size(); ++r)
+      if (bonds_.intact[r]) e += energy(r);
+    return e;
+  }
+  struct Row {
+    ident_t a, b;
+    real_t e;
+  };
+  parallel::Bytes mine;
+  parallel::Writer w(mine);
   for (std::size_t r = 0; r < bonds_.size(); ++r)
-    if (bonds_.intact[r] && reports_bond(r))
-      e += bb::elastic_energy(bonds_.load[r], bb::section_of(bonds_.rb[r]), bonds_.kn[r], bonds_.ks[r]);
+    if (bonds_.intact[r] && reports_bond(r)) w.put(Row{bonds_.id_i[r], bonds_.id_j[r], energy(r)});
+  std::vector<Row> rows;
+  for (const parallel::Bytes& m : comm_->allgather(mine)) {
+    parallel::Reader rd(m);
+    while (!rd.done()) rows.push_back(rd.get<Row>());
+  }
+  std::sort(rows.begin(), rows.end(), [](const Row& x, const Row& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
+  for (const Row& row : rows) e += row.e;
   return e;
 }
 

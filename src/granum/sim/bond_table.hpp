@@ -13,6 +13,7 @@
 //             mean), so a strength is always positive
 //   weibull:  x = scale (-ln(1 - u))^(1/m), scale = mean / Gamma(1 + 1/m), so the mean is `mean`
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -151,6 +152,26 @@ inline void push_record(BondTable& t, const BondRecord& b) {
   t.break_step.back() = b.break_step;
   t.intact.back() = b.intact;
   t.mode.back() = b.mode;
+}
+
+// The rows in order of their key (id_i, id_j), the order of one creation; flags (one per row, or
+// empty) follow their rows.
+inline void sort_by_key(BondTable& t, std::vector<std::uint8_t>& flags) {
+  std::vector<std::size_t> order(t.size());
+  for (std::size_t r = 0; r < order.size(); ++r) order[r] = r;
+  auto key_less = [&](std::size_t a, std::size_t b) {
+    return t.id_i[a] != t.id_i[b] ? t.id_i[a] < t.id_i[b] : t.id_j[a] < t.id_j[b];
+  };
+  if (std::is_sorted(order.begin(), order.end(), key_less)) return;
+  std::sort(order.begin(), order.end(), key_less);
+  BondTable sorted;
+  std::vector<std::uint8_t> f;
+  for (std::size_t r : order) {
+    push_record(sorted, record(t, r));
+    if (!flags.empty()) f.push_back(flags[r]);
+  }
+  t = std::move(sorted);
+  flags.swap(f);
 }
 
 // Broken bonds by mode.

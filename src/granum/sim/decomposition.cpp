@@ -237,18 +237,9 @@ void Simulation::redistribute(bool reorder) {
   }
 
   // The bond rows by key, as created serially.
-  std::vector<std::size_t> order(bonds.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return bonds.id_i[a] != bonds.id_i[b] ? bonds.id_i[a] < bonds.id_i[b] : bonds.id_j[a] < bonds.id_j[b];
-  });
-  BondTable sorted;
-  bond_orphan_.clear();
-  for (std::size_t r : order) {
-    push_record(sorted, record(bonds, r));
-    bond_orphan_.push_back(orphan[r]);
-  }
-  bonds_ = std::move(sorted);
+  sort_by_key(bonds, orphan);
+  bonds_ = std::move(bonds);
+  bond_orphan_ = std::move(orphan);
 }
 
 void Simulation::refresh_ghosts() { parallel::refresh_ghosts(p_, halo_, *comm_); }

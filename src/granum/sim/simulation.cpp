@@ -12,6 +12,7 @@
 #include "granum/core/error.hpp"
 #include "granum/integrate/time_step.hpp"
 #include "granum/integrate/velocity_verlet.hpp"
+#include "granum/parallel/reduce.hpp"
 #include "granum/sim/drift_kernel_simd.hpp"
 #include "granum/sim/pair_kernel_simd.hpp"
 
@@ -363,27 +364,44 @@ real_t Simulation::rayleigh_step() const {
     const real_t t = integrate::rayleigh_step(p_.radius[k], m.density, m.shear_modulus(), m.nu);
     if (best == 0 || t < best) best = t;
   }
-  return best;
+  if (decomposed()) best = comm_->min(best > 0 ? best : std::numeric_limits<real_t>::infinity());
+  return std::isfinite(best) ? best : 0;
+}
+
+std::int64_t Simulation::grain_count() const {
+  const auto n = static_cast<std::int64_t>(p_.n_owned());
+  return decomposed() ? comm_->sum(n) : n;
+}
+
+// Per-grain values summed in id order over all ranks: the serial sum's bits (parallel/reduce.hpp).
+template <class F>
+real_t Simulation::sum_in_id_order(F&& value) const {
+  if (!decomposed()) {
+    real_t e = 0;
+    for (index_t s : p_.by_id()) e += value(static_cast<std::size_t>(s));
+    return e;
+  }
+  std::vector<ident_t> ids(p_.n_owned());
+  std::vector<Vec3> v(p_.n_owned());
+  for (std::size_t k = 0; k < p_.n_owned(); ++k) {
+    ids[k] = p_.id[k];
+    v[k] = {value(k), 0, 0};
+  }
+  return parallel::sum_by_id(ids, v, *comm_).x;
 }
 
 real_t Simulation::kinetic_energy() const {
-  real_t e = 0;
-  for (index_t s : p_.by_id())
-    e += 0.5 * p_.mass[static_cast<std::size_t>(s)] * norm2(p_.v[static_cast<std::size_t>(s)]);
-  return e;
+  return sum_in_id_order([&](std::size_t s) { return 0.5 * p_.mass[s] * norm2(p_.v[s]); });
 }
 
 real_t Simulation::rotational_energy() const {
-  real_t e = 0;
-  for (index_t s : p_.by_id())
-    e += 0.5 / p_.inv_inertia[static_cast<std::size_t>(s)] * norm2(p_.omega[static_cast<std::size_t>(s)]);
-  return e;
+  return sum_in_id_order([&](std::size_t s) { return 0.5 / p_.inv_inertia[s] * norm2(p_.omega[s]); });
 }
 
 real_t Simulation::max_speed() const {
   real_t v = 0;
   for (std::size_t k = 0; k < p_.n_owned(); ++k) v = std::max(v, norm2(p_.v[k]));
-  return std::sqrt(v);
+  return std::sqrt(decomposed() ? comm_->max(v) : v);
 }
 
 std::int64_t Simulation::contact_count() const {
@@ -391,17 +409,18 @@ std::int64_t Simulation::contact_count() const {
   const std::size_t end = pc_.first.size() > p_.n_owned() ? static_cast<std::size_t>(pc_.first[p_.n_owned()]) : 0;
   std::int64_t c = 0;
   for (std::size_t r = 0; r < end; ++r) c += pc_.touching[r];
-  return c;
+  return decomposed() ? comm_->sum(c) : c;
 }
 
 std::int64_t Simulation::wall_contact_count() const {
   std::int64_t c = 0;
   for (auto t : wc_.touching) c += t;
-  return c;
+  return decomposed() ? comm_->sum(c) : c;
 }
 
 real_t Simulation::coordination_number() const {
-  return p_.n_owned() ? 2.0 * static_cast<real_t>(contact_count()) / static_cast<real_t>(p_.n_owned()) : 0;
+  const std::int64_t n = grain_count();
+  return n ? 2.0 * static_cast<real_t>(contact_count()) / static_cast<real_t>(n) : 0;
 }
 
 std::vector<Simulation::SavedPairHistory> Simulation::saved_pair_history() const {

@@ -127,7 +127,9 @@ class Simulation {
     return wall_pairs_[static_cast<std::size_t>(wall * materials_.size() + m)];
   }
 
-  // Reductions in id order, so that they are bitwise reproducible.
+  // Reductions in id order, so that they are bitwise reproducible. In a decomposed run they are
+  // over all ranks, with the serial bits, and collective: every rank calls them.
+  std::int64_t grain_count() const;    // the grains of the run (particles().n_owned(): this rank's)
   real_t kinetic_energy() const;       // translational [J]
   real_t rotational_energy() const;    // [J]
   real_t max_speed() const;            // [m/s]
@@ -223,6 +225,8 @@ class Simulation {
     return team_->reduce<real_t>(n, shares, loop_min(), real_t{0}, f, [](real_t a, real_t b) { return a < b ? b : a; });
   }
   [[noreturn]] void blow_up(const std::string& what) const;
+  template <class F>
+  real_t sum_in_id_order(F&& value) const;
   // A decomposed run (sim/decomposition.cpp): at a rebuild, the rows' histories and bonds sent to
   // the grains' new owners, migration, the store's reorder and the halo; each step, the ghosts'
   // motion, the rebuild decision, the wall totals and the blow-up checks over all ranks.
