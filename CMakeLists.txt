@@ -56,6 +56,7 @@ add_library(granum_core
   src/granum/sim/bond_forces.cpp
   src/granum/sim/critical_step.cpp
   src/granum/sim/decomposition.cpp
+  src/granum/sim/replica.cpp
   src/granum/generate/size_distribution.cpp
   src/granum/generate/insertion.cpp
   src/granum/generate/pour.cpp

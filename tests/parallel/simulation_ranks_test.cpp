@@ -10,7 +10,10 @@
 #include <cstdio>
 #include <mutex>
 
+#include "granum/measure/contact_energy.hpp"
+#include "granum/measure/wall_load.hpp"
 #include "granum/parallel/local_comm.hpp"
+#include "granum/protocol/pressure_servo.hpp"
 #include "parallel/simulation_cases.hpp"
 
 using namespace granum;
@@ -109,3 +112,107 @@ TEST(DecomposedSimulation, BondsAreMadeBeforeTheRunIsDecomposed) {
     }
   });
 }
+
+namespace {
+
+// What the replica of a decomposed run must hold: the serial run's grains, touching rows with
+// their forces and histories, wall rows, bonds, and so every measurement read from them.
+void expect_replica_is(const sim::Simulation& ref, const sim::Simulation& r, const std::string& what) {
+  const auto& p = ref.particles();
+  const auto& q = r.particles();
+  ASSERT_EQ(q.n_owned(), p.n_owned()) << what;
+  ASSERT_EQ(q.n_ghosts(), 0u) << what;
+  int bad = 0;
+  for (std::size_t k = 0; k < q.n_owned(); ++k) {
+    ASSERT_TRUE(k == 0 || q.id[k - 1] < q.id[k]) << what << ": replica slots not in id order";
+    const index_t s = p.slot_of(q.id[k]);
+    ASSERT_GE(s, 0) << what << ": grain " << q.id[k] << " is not in the serial run";
+    const state::GrainRecord a = p.record(static_cast<std::size_t>(s)), b = q.record(k);
+    bad += !(test::same_bits(a.x, b.x) && test::same_bits(a.v, b.v) && test::same_bits(a.omega, b.omega) &&
+             test::same_bits(a.q, b.q) && test::same_bits(a.force, b.force) && test::same_bits(a.torque, b.torque));
+  }
+  EXPECT_EQ(bad, 0) << what << ": grains that differ";
+
+  // touching pair rows by key: history, force on i, torque on j
+  auto rows = [](const sim::Simulation& s) {
+    std::map<std::pair<ident_t, ident_t>, std::pair<Vec3, Vec3>> out;
+    const auto& pc = s.pair_contacts();
+    const auto& ps = s.particles();
+    for (std::size_t k = 0; k + 1 < pc.first.size() && k < ps.n_owned(); ++k)
+      for (auto x = static_cast<std::size_t>(pc.first[k]); x < static_cast<std::size_t>(pc.first[k + 1]); ++x)
+        if (pc.touching[x]) out[{ps.id[k], ps.id[static_cast<std::size_t>(pc.j[x])]}] = {pc.f[x], pc.t_j[x]};
+    return out;
+  };
+  const auto ra = rows(ref), rb = rows(r);
+  ASSERT_EQ(ra.size(), rb.size()) << what << ": touching pair rows";
+  for (const auto& [key, v] : ra) {
+    const auto it = rb.find(key);
+    ASSERT_NE(it, rb.end()) << what << ": row " << key.first << "-" << key.second << " missing";
+    EXPECT_TRUE(test::same_bits(v.first, it->second.first) && test::same_bits(v.second, it->second.second))
+        << what << ": forces of row " << key.first << "-" << key.second;
+  }
+  const auto ha = ref.saved_pair_history(), hb = r.saved_pair_history();
+  ASSERT_EQ(ha.size(), hb.size()) << what;
+  for (std::size_t k = 0; k < ha.size(); ++k)
+    EXPECT_TRUE(ha[k].a == hb[k].a && ha[k].b == hb[k].b && test::same_bits(ha[k].h, hb[k].h))
+        << what << ": history of row " << ha[k].a << "-" << ha[k].b;
+  const auto wa = ref.saved_wall_history(), wb = r.saved_wall_history();
+  ASSERT_EQ(wa.size(), wb.size()) << what;
+  for (std::size_t k = 0; k < wa.size(); ++k)
+    EXPECT_TRUE(wa[k].a == wb[k].a && wa[k].w == wb[k].w && test::same_bits(wa[k].h, wb[k].h))
+        << what << ": history of wall row " << wa[k].a << " on " << wa[k].w;
+
+  // measurements of one process, read from the replica
+  for (int w = 0; w < static_cast<int>(ref.walls().size()); ++w) {
+    const measure::WallLoad la = measure::wall_load(ref, w), lb = measure::wall_load(r, w);
+    EXPECT_TRUE(test::same_bits(la.normal, lb.normal) && test::same_bits(la.total, lb.total) &&
+                la.contacts == lb.contacts)
+        << what << ": load on wall " << w;
+    const protocol::WallStiffness sa = protocol::wall_contact_stiffness(ref, w),
+                                  sb = protocol::wall_contact_stiffness(r, w);
+    EXPECT_TRUE(test::same_bits(sa.k, sb.k) && test::same_bits(sa.c, sb.c)) << what << ": stiffness on wall " << w;
+  }
+  const measure::ContactEnergy ea = measure::contact_energy(ref), eb = measure::contact_energy(r);
+  EXPECT_TRUE(test::same_bits(ea.normal, eb.normal) && test::same_bits(ea.tangential, eb.tangential) &&
+              test::same_bits(ea.pairs, eb.pairs) && test::same_bits(ea.walls, eb.walls))
+      << what << ": contact energy " << eb.total() << " instead of " << ea.total();
+  EXPECT_TRUE(test::same_bits(ref.kinetic_energy(), r.kinetic_energy())) << what;
+  EXPECT_TRUE(test::same_bits(ref.bond_energy(), r.bond_energy())) << what;
+  const sim::BondTable& ba = ref.bonds();
+  const sim::BondTable& bb = r.bonds();
+  ASSERT_EQ(ba.size(), bb.size()) << what << ": bond rows";
+  for (std::size_t k = 0; k < ba.size(); ++k)
+    EXPECT_TRUE(ba.id_i[k] == bb.id_i[k] && ba.id_j[k] == bb.id_j[k] && ba.intact[k] == bb.intact[k] &&
+                ba.mode[k] == bb.mode[k] && ba.break_step[k] == bb.break_step[k] &&
+                test::same_bits(ba.load[k], bb.load[k]) && test::same_bits(ba.f[k], bb.f[k]))
+        << what << ": bond " << ba.id_i[k] << "-" << ba.id_j[k];
+  EXPECT_EQ(r.time(), ref.time());
+  EXPECT_EQ(r.step_count(), ref.step_count());
+  EXPECT_TRUE(test::same_bits(r.diagnostics().max_overlap_ratio, ref.diagnostics().max_overlap_ratio)) << what;
+}
+
+void check_replica(const test::SimulationCase& c) {
+  omp_set_num_threads(1);
+  auto ref = c.build();
+  test::run_sampled(*ref, c.steps, c.act);
+  expect_replica_is(*ref, *ref->replica(), std::string(c.name) + ", serial replica");
+  for (int ranks : {1, 3}) {
+    std::mutex m;
+    parallel::LocalComm::run(ranks, [&](parallel::Comm& comm) {
+      omp_set_num_threads(1);
+      auto s = c.build();
+      s->set_comm(&comm);
+      test::run_sampled(*s, c.steps, c.act);
+      const auto r = s->replica();
+      const std::lock_guard<std::mutex> lock(m);
+      expect_replica_is(*ref, *r,
+                        std::string(c.name) + ", rank " + std::to_string(comm.rank()) + " of " + std::to_string(ranks));
+    });
+  }
+}
+
+}  // namespace
+
+TEST(DecomposedSimulation, TheReplicaOfAPourIsTheSerialRun) { check_replica(test::simulation_cases()[0]); }
+
+TEST(DecomposedSimulation, TheReplicaOfABondedBarIsTheSerialRun) { check_replica(test::simulation_cases()[2]); }

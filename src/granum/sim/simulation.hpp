@@ -102,6 +102,11 @@ class Simulation {
   void set_comm(parallel::Comm* comm);
   bool decomposed() const { return comm_ != nullptr && comm_->size() > 1; }
   const DecompositionState& decomposition() const { return dec_; }
+  // One serial Simulation with every rank's grains (slots in id order), the touching contact and
+  // wall rows with their forces and histories, the bonds, walls, clock and diagnostics
+  // (sim/replica.cpp): what outputs, checkpoints and measurements read. Collective in a
+  // decomposed run (every rank gets the same replica); a copy of this run otherwise.
+  std::unique_ptr<Simulation> replica() const;
 
   void step();
   void run(std::int64_t steps) {
