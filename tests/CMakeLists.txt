@@ -52,10 +52,15 @@ if(GRANUM_MPI)
     set_tests_properties(mpi_decomposed_simulation_${np} PROPERTIES LABELS mpi TIMEOUT 300 ENVIRONMENT
       "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
   endforeach()
-  # `granum run` under mpirun is refused until the decomposition drives it (docs/parallel.md):
-  # exit 2 and no output folder, rather than N ranks writing the same one.
+  # `granum run` and `restart` under mpirun: the serial run's bytes on 2 to 4 ranks and 2 x 2 threads,
+  # kill -9 and a restart on another rank count, a killed rank (tests/parallel/mpi_run_test.sh)
+  add_test(NAME mpi_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/parallel/mpi_run_test.sh $<TARGET_FILE:granum>
+                                ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(mpi_run PROPERTIES LABELS mpi TIMEOUT 900 ENVIRONMENT
+    "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  # What does not run on several ranks yet (a lab test) is refused with exit 2 and a message.
   add_test(NAME mpi_run_refused COMMAND sh -c
-    "d=$(mktemp -d); ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe $<TARGET_FILE:granum> run ${PROJECT_SOURCE_DIR}/examples/oedometer/sample1.toml --out $d/run -q 2>$d/err; rc=$?; cat $d/err; grep -q 'one of 2 MPI ranks' $d/err && test $rc -eq 2 && test ! -e $d/run; ok=$?; rm -rf $d; exit $ok")
+    "d=$(mktemp -d); ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe $<TARGET_FILE:granum> run ${PROJECT_SOURCE_DIR}/examples/oedometer/sample1.toml --out $d/run -q 2>$d/err; rc=$?; cat $d/err; grep -q 'does not run on several MPI ranks yet' $d/err && test $rc -eq 2; ok=$?; rm -rf $d; exit $ok")
   set_tests_properties(mpi_run_refused PROPERTIES LABELS mpi TIMEOUT 120 ENVIRONMENT
     "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 else()

@@ -9,10 +9,14 @@
 #include "granum/app/commands.hpp"
 #include "granum/calibrate/calibrate.hpp"
 #include "granum/calibrate/calibration_file.hpp"
+#if defined(GRANUM_WITH_MPI)
+#include <mpi.h>
+
+#include "granum/parallel/mpi_comm.hpp"
+#endif
 
 // The ranks this process was started as one of (mpirun's environment: OpenMPI, or a PMI launcher),
-// else 1. granum run is one process until the decomposition drives it (docs/parallel.md): N ranks
-// would each run the whole case into the same output folder.
+// else 1: `granum run` then shares the case out among the ranks (docs/parallel.md).
 static long launched_ranks() {
   for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
     if (const char* s = std::getenv(v)) {
@@ -97,13 +101,24 @@ int main(int argc, char** argv) {
   }
   if (*seed_opt || *check_seed) a.seed = seed;
   if ((*run || *restart) && launched_ranks() > 1) {
+#if defined(GRANUM_WITH_MPI)
+    MPI_Init(&argc, &argv);
+    int rc = exit_runtime;
+    {
+      granum::parallel::MpiComm comm;
+      a.comm = &comm;
+      rc = *run ? cmd_run(a) : cmd_restart(a);
+    }
+    MPI_Finalize();
+    return rc;
+#else
     std::fprintf(stderr,
-                 "granum: started as one of %ld MPI ranks, but `granum run` and `restart` are one process for now "
-                 "(the domain decomposition is not yet driven by the run; docs/parallel.md): each rank would run "
-                 "the whole case into the same output folder. Start it without mpirun; use --threads for the "
+                 "granum: started as one of %ld MPI ranks, but this granum was built without MPI (install "
+                 "libopenmpi-dev and build again; docs/parallel.md). Start it without mpirun; use --threads for the "
                  "cores of one machine.\n",
                  launched_ranks());
     return exit_input;
+#endif
   }
   if (*run) return cmd_run(a);
   if (*check) return cmd_check(a);

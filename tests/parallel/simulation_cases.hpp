@@ -23,6 +23,7 @@ namespace granum::test {
 struct Stats {
   std::int64_t grains = 0, contacts = 0, wall_contacts = 0;
   real_t kinetic = 0, rotational = 0, bond_energy = 0, coordination = 0, max_speed = 0, rayleigh = 0;
+  real_t max_overlap = 0;  // the diagnostics' largest overlap ratio
   sim::BondCounts bonds;
 };
 
@@ -37,6 +38,7 @@ inline Stats stats_of(const sim::Simulation& s) {
   t.coordination = s.coordination_number();
   t.max_speed = s.max_speed();
   t.rayleigh = s.rayleigh_step();
+  t.max_overlap = s.diagnostics().max_overlap_ratio;
   t.bonds = s.bond_counts();
   return t;
 }
@@ -144,6 +146,7 @@ inline std::vector<std::string> differences(const Outcome& ref, const Outcome& g
     value(x.coordination, y.coordination, "coordination number");
     value(x.max_speed, y.max_speed, "largest speed");
     value(x.rayleigh, y.rayleigh, "Rayleigh step");
+    value(x.max_overlap, y.max_overlap, "largest overlap ratio");
   };
   stats(ref.stats, got.stats, " at the end");
   differ(ref.series.size() == got.series.size(), "another number of samples");

@@ -26,6 +26,7 @@
 #include "granum/core/error.hpp"
 #include "granum/io/checkpoint.hpp"
 #include "granum/io/vtk_writer.hpp"
+#include "granum/parallel/comm.hpp"
 #include "granum/protocol/lab_test.hpp"
 
 namespace granum::app {
@@ -34,18 +35,22 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Maps the error types to exit statuses, with one readable message on stderr.
+// The rank of this process in a run on several MPI ranks, else 0: only rank 0 speaks and writes.
+int g_rank = 0;
+
+// Maps the error types to exit statuses, with one readable message on stderr. On several ranks,
+// the errors every rank meets alike (the case, a blow-up) are told by rank 0 alone.
 int guarded(const std::function<int()>& fn) {
   try {
     return fn();
   } catch (const InputError& e) {
-    std::fprintf(stderr, "granum: error: %s\n", e.what());
+    if (g_rank == 0) std::fprintf(stderr, "granum: error: %s\n", e.what());
     return exit_input;
   } catch (const FileFormatError& e) {
-    std::fprintf(stderr, "granum: error: %s\n", e.what());
+    if (g_rank == 0) std::fprintf(stderr, "granum: error: %s\n", e.what());
     return exit_input;
   } catch (const BlowUpError& e) {
-    std::fprintf(stderr, "granum: the simulation blew up: %s\n", e.what());
+    if (g_rank == 0) std::fprintf(stderr, "granum: the simulation blew up: %s\n", e.what());
     return exit_blow_up;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr,
@@ -78,6 +83,11 @@ fs::path out_dir(const RunArgs& a, const CaseConfig& c) {
 
 int finish(Runner& r, const fs::path& out) {
   const RunOutcome res = r.run();
+  const std::int64_t grains = r.sim().grain_count();  // of all ranks (collective)
+  if (g_rank != 0)
+    return res == RunOutcome::interrupted  ? exit_interrupted
+           : res == RunOutcome::incomplete ? exit_incomplete
+                                           : exit_ok;
   if (res == RunOutcome::interrupted) {
     std::fprintf(stderr, "granum: interrupted; checkpoint %s\n  continue with: granum restart %s\n",
                  r.last_checkpoint().c_str(), r.last_checkpoint().c_str());
@@ -88,13 +98,14 @@ int finish(Runner& r, const fs::path& out) {
   if (!summary.empty()) std::fprintf(stdout, "%s", summary.c_str());
   std::fflush(stdout);
   if (res == RunOutcome::incomplete) {
-    std::fprintf(stderr, "granum: incomplete: %s; %zu grains, t = %.6g s, %lld steps; results in %s\n",
-                 r.missed().c_str(), sim.particles().n_owned(), sim.time(), static_cast<long long>(sim.step_count()),
-                 out.string().c_str());
+    std::fprintf(stderr, "granum: incomplete: %s; %lld grains, t = %.6g s, %lld steps; results in %s\n",
+                 r.missed().c_str(), static_cast<long long>(grains), sim.time(),
+                 static_cast<long long>(sim.step_count()), out.string().c_str());
     return exit_incomplete;
   }
-  std::fprintf(stderr, "granum: done: %zu grains, t = %.6g s, %lld steps; results in %s\n", sim.particles().n_owned(),
-               sim.time(), static_cast<long long>(sim.step_count()), out.string().c_str());
+  std::fprintf(stderr, "granum: done: %lld grains, t = %.6g s, %lld steps; results in %s\n",
+               static_cast<long long>(grains), sim.time(), static_cast<long long>(sim.step_count()),
+               out.string().c_str());
   if (const std::string ph = phase_line(sim, r.timings()); !ph.empty()) std::fprintf(stderr, "  %s\n", ph.c_str());
   return exit_ok;
 }
@@ -117,19 +128,29 @@ int finish_or_keep(Runner& r, const fs::path& out, const CaseConfig& c, const fs
 
 int cmd_run(const RunArgs& a) {
   catch_stop_signals();
-  return guarded([&] {
+  g_rank = a.comm ? a.comm->rank() : 0;
+  // On several ranks every rank runs the case; rank 0 writes the run folder and speaks, the others
+  // write theirs into a temporary folder that goes at the end (docs/parallel.md).
+  fs::path scratch;
+  const int rc = guarded([&] {
     const CaseConfig c = load(a);
     set_threads(c.simulation.threads);
     BuildOptions bo;
-    bo.granule_log = !a.quiet;
+    bo.granule_log = !a.quiet && g_rank == 0;
     BuiltCase b = build_case(c, bo);
-    const fs::path out = out_dir(a, c);
+    fs::path out = out_dir(a, c);
+    if (g_rank != 0) {
+      scratch = fs::temp_directory_path() / fmt::format("granum-rank{}-{}", g_rank, ::getpid());
+      out = scratch;
+    }
     remove_stale_temporaries(out);  // a killed run's NAME.tmpPID files
     RunOptions o;
     o.out = out;
-    o.quiet = a.quiet;
+    o.quiet = a.quiet || g_rank != 0;
+    if (g_rank != 0) o.message = [](const std::string&) {};
     o.command_line = a.command_line;
     o.inputs = case_inputs(c);
+    o.comm = a.comm;
     const std::vector<std::string> warnings = b.warnings;
     Runner r(c, std::move(b), o);
     try {
@@ -138,6 +159,11 @@ int cmd_run(const RunArgs& a) {
       throw BlowUpError(with_unit_note(e.what(), warnings));  // a unit slip is the likely cause
     }
   });
+  if (!scratch.empty()) {
+    std::error_code ec;
+    fs::remove_all(scratch, ec);
+  }
+  return rc;
 }
 
 int cmd_check(const RunArgs& a) {
@@ -153,24 +179,35 @@ int cmd_check(const RunArgs& a) {
 
 int cmd_restart(const RunArgs& a) {
   catch_stop_signals();
-  return guarded([&] {
+  g_rank = a.comm ? a.comm->rank() : 0;
+  fs::path scratch;  // as for run: the folder of a rank other than 0
+  if (g_rank != 0) scratch = fs::temp_directory_path() / fmt::format("granum-rank{}-{}", g_rank, ::getpid());
+  const int rc = guarded([&] {
     RestartRequest q;
     q.checkpoint = a.case_path;
-    q.out = a.out;
+    q.out = g_rank != 0 ? scratch.string() : a.out;
     q.sets = a.sets;
     q.threads = a.threads;
     q.accept_changed = a.accept_changed;
     PreparedRestart p = prepare_restart(q);
     RunOptions o;
     o.out = p.out;
-    o.quiet = a.quiet;
+    o.quiet = a.quiet || g_rank != 0;
+    if (g_rank != 0) o.message = [](const std::string&) {};
     o.command_line = a.command_line;
     o.inputs = p.inputs;
+    o.comm = a.comm;
     Runner r(p.config, std::move(p.built), o);
-    for (const auto& s : p.changed) std::fprintf(stderr, "granum: warning: --accept-changed: %s\n", s.c_str());
+    if (g_rank == 0)
+      for (const auto& s : p.changed) std::fprintf(stderr, "granum: warning: --accept-changed: %s\n", s.c_str());
     resume_restart(r, p, q);
     return finish_or_keep(r, p.out, p.config, p.checkpoint);
   });
+  if (!scratch.empty()) {
+    std::error_code ec;
+    fs::remove_all(scratch, ec);
+  }
+  return rc;
 }
 
 int cmd_keys(const std::string& section, const std::vector<const KeyTable*>& extra) {

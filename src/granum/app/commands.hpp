@@ -8,6 +8,10 @@
 #include <string>
 #include <vector>
 
+namespace granum::parallel {
+class Comm;
+}
+
 namespace granum::app {
 
 enum ExitCode : int {
@@ -28,6 +32,8 @@ struct RunArgs {
   bool quiet = false;
   bool accept_changed = false;  // restart: continue although an input file changed
   std::string command_line;
+  // The ranks when started under mpirun (apps/granum/main.cpp); null: one process.
+  parallel::Comm* comm = nullptr;
 };
 
 int cmd_run(const RunArgs& a);

@@ -1,5 +1,7 @@
 #include "granum/app/run_report.hpp"
 
+#include <omp.h>
+
 #include <ctime>
 
 #include <fmt/format.h>
@@ -298,7 +300,8 @@ void pours_json(JsonWriter& j, const CaseConfig& c, const RunnerState& st) {
 
 std::string run_json(const CaseConfig& c, const BuiltCase& b, const RunnerState& st, const RunTimings& t,
                      const std::string& status, const std::string& message, const std::string& command_line,
-                     const std::string& last_checkpoint, const std::function<void(JsonWriter&)>& lab_results) {
+                     const std::string& last_checkpoint, const std::function<void(JsonWriter&)>& lab_results,
+                     const sim::DecompositionState* decomposition) {
   const sim::Simulation& sim = *b.sim;
   JsonWriter j;
   j.begin_object();
@@ -352,6 +355,20 @@ std::string run_json(const CaseConfig& c, const BuiltCase& b, const RunnerState&
     j.end_object();
   }
   j.end_object();
+  {
+    // docs/parallel.md: the ranks, the threads of each, the slabs (the cuts between ranks along the
+    // axis [m]) and the imbalance (largest rank cost over the mean) at the last rebuild
+    const sim::DecompositionState d = decomposition ? *decomposition : sim::DecompositionState{};
+    j.begin_object("parallel").value("ranks", static_cast<std::int64_t>(d.ranks));
+    j.value("threads_per_rank", static_cast<std::int64_t>(omp_get_max_threads()));
+    if (d.ranks > 1) {
+      j.value("axis", std::string(1, "xyz"[d.slabs.axis])).begin_array("cuts");
+      for (std::size_t k = 1; k + 1 < d.slabs.cut.size(); ++k) j.value({}, d.slabs.cut[k]);
+      j.end_array();
+      j.value("imbalance", d.imbalance).value("rebalances", d.rebalances).value("halo_width", d.halo_width);
+    }
+    j.end_object();
+  }
   j.begin_object("summary").value("time", sim.time()).value("steps", sim.step_count());
   j.value("kinetic_energy", sim.kinetic_energy()).value("rotational_energy", sim.rotational_energy());
   j.value("contacts", sim.contact_count())

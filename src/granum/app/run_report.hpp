@@ -27,8 +27,8 @@ std::string series_header(const sim::Simulation& sim);
 
 std::string run_json(const CaseConfig& c, const BuiltCase& b, const RunnerState& st, const RunTimings& t,
                      const std::string& status, const std::string& message, const std::string& command_line,
-                     const std::string& last_checkpoint,
-                     const std::function<void(class JsonWriter&)>& lab_results = {});
+                     const std::string& last_checkpoint, const std::function<void(class JsonWriter&)>& lab_results = {},
+                     const sim::DecompositionState* decomposition = nullptr);
 
 // The resolved case alone, as a JSON object (also printed by `granum check --json`).
 void write_case_json(class JsonWriter& j, const CaseConfig& c);

@@ -64,6 +64,7 @@ Runner::Runner(const CaseConfig& c, BuiltCase b, RunOptions o)
   st_.track_picked.assign(c_.tracks.size(), 0);
   tracks_.resize(c_.tracks.size());
   for (const auto& l : c_.lab_tests) labs_.push_back(l->start(b_));
+  share_out();  // on several MPI ranks (runner_ranks.cpp)
 }
 
 protocol::LabContext Runner::lab_context() {
@@ -318,7 +319,7 @@ double Runner::stage_quantity(const StageSpec& s) const {
   const sim::Simulation& sim = *b_.sim;
   if (s.end == EndKind::kinetic_energy_below) return sim.kinetic_energy() + sim.rotational_energy();
   if (s.end == EndKind::kinetic_energy_per_grain_below) {
-    const auto n = sim.particles().n_owned();
+    const auto n = sim.grain_count();
     return n ? (sim.kinetic_energy() + sim.rotational_energy()) / static_cast<double>(n) : 0;
   }
   if (s.wall.empty()) return 0;
@@ -466,7 +467,7 @@ void Runner::series_row() {
 void Runner::vtk_frame() {
   if (!vtk_ || st_.last_vtk_step == b_.sim->step_count()) return;
   st_.last_vtk_step = b_.sim->step_count();
-  vtk_->write_frame(*b_.sim);
+  vtk_->write_frame(view());
   st_.vtk_times = vtk_->times();
   if (o_.on_output) o_.on_output("vtk", (o_.out / "vtk").string());
 }
@@ -515,7 +516,7 @@ void Runner::checkpoint(const std::filesystem::path& path) {
   meta.runner_state = encode(st_);
   meta.inputs = o_.inputs;
   st_.wall_seconds = before;
-  io::write_checkpoint(path, *b_.sim, meta);
+  io::write_checkpoint(path, view(), meta);
   last_checkpoint_ = path;
   last_ckpt_wall_ = wall_now();
   if (o_.on_output) o_.on_output("checkpoint", path.string());
@@ -544,17 +545,36 @@ RunTimings Runner::timings() const {
 
 void Runner::write_run_json(const std::string& status, const std::string& message) {
   const RunTimings t = timings();
+  // run.json reads the grains: in a decomposed run, those of the replica (its decomposition block
+  // comes from the live simulation)
+  const sim::DecompositionState dec = b_.sim->decomposition();
+  std::unique_ptr<sim::Simulation> live;
+  if (decomposed()) {
+    view();
+    live = std::move(b_.sim);
+    b_.sim = std::move(view_);
+  }
+  struct Restore {
+    Runner& r;
+    std::unique_ptr<sim::Simulation>& live;
+    ~Restore() {
+      if (!live) return;
+      r.view_ = std::move(r.b_.sim);
+      r.b_.sim = std::move(live);
+    }
+  } restore{*this, live};
   auto x = lab_context();
   auto labs = [&](JsonWriter& j) {
     for (const auto& l : labs_) l->summary_json(j, x);
   };
-  io::write_atomically(o_.out / "run.json", run_json(c_, b_, st_, t, status, message, o_.command_line,
-                                                     last_checkpoint_.empty() ? "" : last_checkpoint_.string(), labs));
+  io::write_atomically(o_.out / "run.json",
+                       run_json(c_, b_, st_, t, status, message, o_.command_line,
+                                last_checkpoint_.empty() ? "" : last_checkpoint_.string(), labs, &dec));
 }
 
 void Runner::write_final_particles() {
   // %.17g: a later run (or a test) reads back exactly these numbers
-  const auto& p = b_.sim->particles();
+  const auto& p = view().particles();
   std::string s = "id,radius,material,x,y,z,vx,vy,vz,wx,wy,wz\n";
   for (index_t k : p.by_id()) {
     const auto i = static_cast<std::size_t>(k);
@@ -563,42 +583,6 @@ void Runner::write_final_particles() {
                      p.v[i].y, p.v[i].z, p.omega[i].x, p.omega[i].y, p.omega[i].z);
   }
   io::write_atomically(o_.out / "particles_final.csv", s);
-}
-
-void Runner::report_progress() {
-  if (!progress_.active()) return;
-  const double now = wall_now();
-  const sim::Simulation& sim = *b_.sim;
-  const StageSpec& s = c_.stages[std::min<std::size_t>(st_.stage, c_.stages.size() - 1)];
-  ProgressInfo p;
-  p.stage = fmt::format("{} {}/{}", s.name, std::min<std::size_t>(st_.stage + 1, c_.stages.size()), c_.stages.size());
-  p.time = sim.time();
-  p.step = sim.step_count();
-  const double dw = now - stage_wall0_;
-  p.steps_per_second = dw > 0 ? static_cast<double>(sim.step_count() - stage_wall_step0_) / dw : 0;
-  const double elapsed = sim.time() - st_.stage_t0;
-  switch (s.end) {
-    case EndKind::time:
-      p.fraction = elapsed / s.value;
-      break;
-    case EndKind::steps:
-      p.fraction = static_cast<double>(sim.step_count() - st_.stage_step0) / s.value;
-      break;
-    case EndKind::kinetic_energy_below:
-    case EndKind::kinetic_energy_per_grain_below:
-    case EndKind::poured:
-      p.fraction = s.max_time ? elapsed / *s.max_time : -1;
-      break;
-    default:
-      p.fraction = std::max(0.0, stage_quantity(s) / s.value);
-      break;
-  }
-  if (p.fraction > 0 && dw > 0 && (s.end == EndKind::time || s.end == EndKind::steps))
-    p.eta_seconds = dw * (1 - p.fraction) / p.fraction;
-  if (p.eta_seconds < 0 && s.max_time && p.steps_per_second > 0)  // an upper bound
-    p.eta_seconds = (*s.max_time - elapsed) / sim.dt() / p.steps_per_second;
-  p.quantity = stage_quantity_text(s);
-  progress_.update(now, p);
 }
 
 RunOutcome Runner::interrupt(int s) {
@@ -641,7 +625,7 @@ RunOutcome Runner::run(const std::function<bool()>& pause) {
     if (first && !resumed_) {
       begin_stage();
       sim.compute_forces();
-      if (sim.particles().n_owned() == 0) warn("the case starts with no grains");
+      if (sim.grain_count() == 0) warn("the case starts with no grains");
       write_outputs(true);
     }
     if (first) write_run_json("running");
@@ -665,8 +649,11 @@ RunOutcome Runner::run(const std::function<bool()>& pause) {
       }
       const std::int64_t step = sim.step_count();
       const bool by_steps = c_.output.checkpoint_steps && step % *c_.output.checkpoint_steps == 0;
-      const bool by_clock = c_.output.checkpoint_every && wall_now() - last_ckpt_wall_ >= *c_.output.checkpoint_every;
-      if (const int s = step % o_.stop_every == 0 ? o_.stop() : 0) return interrupt(s);
+      // on several ranks the clock and the signals are asked every 100 steps, and all ranks agree
+      const bool ask = !decomposed() || step % 100 == 0;
+      const bool by_clock =
+          ask && agreed(c_.output.checkpoint_every && wall_now() - last_ckpt_wall_ >= *c_.output.checkpoint_every);
+      if (const int s = ask && step % o_.stop_every == 0 ? agreed(o_.stop()) : 0) return interrupt(s);
       if ((by_steps || by_clock) && st_.stage < c_.stages.size()) periodic_checkpoint();
       report_progress();
       if (pause && st_.stage < c_.stages.size() && pause()) {

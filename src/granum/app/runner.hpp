@@ -55,6 +55,9 @@ struct RunOptions {
   // ("vtk", the folder) and a checkpoint ("checkpoint", its path), between two steps (Python:
   // Simulation.on_output, on_checkpoint).
   std::function<void(const std::string& kind, const std::string& path)> on_output;
+  // The ranks of a decomposed run (docs/parallel.md): every rank runs this Runner with the same
+  // case; the Simulation is shared out among them (Simulation::set_comm). Null or one rank: serial.
+  parallel::Comm* comm = nullptr;
 };
 
 // incomplete: every stage ran, but a lab test did not achieve what it was asked (LabTest::missed);
@@ -149,6 +152,16 @@ class Runner {
   RunnerState st_;
   CsvLog series_, events_;
   std::unique_ptr<io::VtkSeries> vtk_;
+  // A decomposed run's outputs and measurements read the replica of all ranks' grains
+  // (Simulation::replica), made anew when the step or the grains changed since the last one.
+  bool decomposed() const { return b_.sim->decomposed(); }
+  void share_out();  // with RunOptions::comm of several ranks: the refusals, Simulation::set_comm
+  const sim::Simulation& view();
+  std::unique_ptr<sim::Simulation> view_;
+  std::int64_t view_revision_ = -1;
+  // The whole ranks agree on a decision that one rank takes by its clock or a signal.
+  bool agreed(bool mine);
+  int agreed(int mine);
   Progress progress_;
   std::vector<std::optional<ServoSpec>> servo_;           // per sim wall, from the [[wall]] and started stages
   std::vector<CsvLog> tracks_;                            // per [[track]], open once picked

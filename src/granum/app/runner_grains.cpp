@@ -77,15 +77,23 @@ void Runner::pour_batch(PourRecord& p) {
   generate::Pour pour(pour_config(s, material_of(c_, s.material), c_.simulation.seed, source_stream(p.source)), {});
   pour.restore(p.remaining, p.counter, static_cast<std::size_t>(p.inserted));
   const ident_t first = sim.particles().next_id();
-  const std::size_t added = pour.insert_batch(sim);
+  // On several ranks the pour places its grains among all ranks' grains (the replica, the same on
+  // every rank), and every rank then adds the same new grains to the run, each keeping its own.
+  std::unique_ptr<sim::Simulation> all = decomposed() ? sim.replica() : nullptr;
+  sim::Simulation& into = all ? *all : sim;
+  const std::size_t added = pour.insert_batch(into);
   p.remaining = pour.remaining_diameters();
   p.counter = pour.counter();
   p.inserted = static_cast<std::int64_t>(pour.inserted());
   // the region may reach into a wall: the new grains must leave every wall room
   std::vector<state::ParticleInit> fresh;
-  const auto& ps = sim.particles();
+  const auto& ps = into.particles();
   for (std::size_t k = 0; k < ps.n_owned(); ++k)
-    if (ps.id[k] >= first) fresh.push_back({ps.id[k], ps.radius[k], ps.material[k], ps.x[k], ps.v[k], {}});
+    if (ps.id[k] >= first) fresh.push_back({ps.id[k], ps.radius[k], ps.material[k], ps.x[k], ps.v[k], ps.omega[k]});
+  if (all) {
+    std::sort(fresh.begin(), fresh.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+    for (const auto& g : fresh) sim.add_particle(g);
+  }
   check_room(c_, s, fresh, sim, b_.wall_spec);
   event("pour_batch", fmt::format("[[particles]] {}: inserted {} grains ({} of {}, {} left)", p.source + 1, added,
                                   p.inserted, p.drawn, p.remaining.size()));
@@ -100,7 +108,7 @@ void Runner::pour_batch(PourRecord& p) {
 
 void Runner::level(const StageSpec& s) {
   sim::Simulation& sim = *b_.sim;
-  const auto& p = sim.particles();
+  const auto& p = view().particles();  // all ranks' grains
   std::vector<ident_t> ids;
   double v = 0, m = 0;
   for (index_t k : p.by_id()) {
@@ -113,22 +121,22 @@ void Runner::level(const StageSpec& s) {
     }
   }
   const std::size_t before = p.n_owned();
-  sim.remove_particles(ids);
-  sim.compute_forces();  // contact rows of the remaining grains, for what is measured before the next step
+  sim.remove_particles(ids);  // on every rank the same ids
+  sim.compute_forces();       // contact rows of the remaining grains, for what is measured before the next step
   st_.removed += static_cast<std::int64_t>(ids.size());
   st_.removed_volume += v;
   st_.removed_mass += m;
   event("leveling",
         fmt::format(
             "removed {} of {} grains with their {} above z = {:.6g} m: volume {:.10g} m^3, mass {:.10g} kg; {} remain",
-            ids.size(), before, s.remove_by_top ? "top" : "centre", *s.remove_above, v, m, sim.particles().n_owned()));
+            ids.size(), before, s.remove_by_top ? "top" : "centre", *s.remove_above, v, m, sim.grain_count()));
 }
 
 void Runner::pick_tracks(const std::string& stage) {
-  const sim::Simulation& sim = *b_.sim;
   for (std::size_t k = 0; k < c_.tracks.size(); ++k) {
     const TrackSpec& t = c_.tracks[k];
     if (st_.track_picked[k] || !(t.stage == stage || (t.stage.empty() && st_.stage == 0))) continue;
+    const sim::Simulation& sim = view();
     std::vector<std::int64_t> ids;
     if (t.nearest) {
       if (sim.particles().n_owned() == 0)
@@ -156,7 +164,10 @@ void Runner::pick_tracks(const std::string& stage) {
 }
 
 void Runner::track_rows() {
-  const sim::Simulation& sim = *b_.sim;
+  bool any = false;
+  for (std::size_t k = 0; k < tracks_.size(); ++k) any |= st_.track_picked[k] != 0;
+  if (!any) return;
+  const sim::Simulation& sim = view();
   for (std::size_t k = 0; k < tracks_.size(); ++k) {
     if (!st_.track_picked[k]) continue;
     std::vector<ident_t> ids(st_.track_ids[k].begin(), st_.track_ids[k].end());

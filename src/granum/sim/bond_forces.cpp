@@ -57,16 +57,19 @@ std::int64_t Simulation::create_bonds(const BondParams& params, real_t gap_toler
   // same on any rank count (a decomposed run keeps its rows so).
   std::vector<std::uint8_t> no_flags;
   sort_by_key(bonds_, no_flags);
+  ++revision_;
   resolve_bonds();
   return static_cast<std::int64_t>(add.size());
 }
 
 void Simulation::restore_bonds(BondTable t) {
+  ++revision_;
   bonds_ = std::move(t);
   need_rebuild_ = true;
 }
 
 void Simulation::set_external_force(ident_t id, const Vec3& f) {
+  ++revision_;
   auto it = std::lower_bound(ext_by_id_.begin(), ext_by_id_.end(), id,
                              [](const std::pair<ident_t, Vec3>& e, ident_t v) { return e.first < v; });
   const bool zero = f == Vec3{};

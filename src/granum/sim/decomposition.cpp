@@ -68,6 +68,7 @@ Outbox post(std::vector<Outbox>& out, parallel::Comm& comm) {
 
 void Simulation::set_comm(parallel::Comm* comm) {
   if (decomposed()) throw std::logic_error("Simulation::set_comm: the run is decomposed already");
+  ++revision_;
   comm_ = comm;
   dec_ = {};
   dec_.ranks = comm ? comm->size() : 1;

@@ -40,6 +40,7 @@ int Simulation::add_wall(const walls::Wall& w) {
 }
 
 ident_t Simulation::add_particle(const state::ParticleInit& init) {
+  ++revision_;
   if (decomposed()) {
     // Every rank makes this call; the rank that owns the position keeps the grain (before the first
     // cut: the rank of its id), and all take the same id.
@@ -66,6 +67,7 @@ ident_t Simulation::add_particle(const state::ParticleInit& init) {
 }
 
 void Simulation::remove_particles(const std::vector<ident_t>& ids) {
+  ++revision_;
   std::vector<index_t> slots;
   for (ident_t id : ids) {
     const index_t s = p_.slot_of(id);
@@ -204,6 +206,7 @@ void Simulation::step() {
   ++times_.steps;
   time_ += cfg_.dt;
   ++step_;
+  ++revision_;
 }
 // ---------------------------------------------------------------------------------------------
 
@@ -214,7 +217,9 @@ void Simulation::compute_forces() {
   wall_forces();
   bond_forces(false);
   gather(false);
+  if (decomposed()) diag_.max_overlap_ratio = comm_->max(diag_.max_overlap_ratio);
   forces_valid_ = true;
+  ++revision_;
 }
 
 void Simulation::update_walls() {
@@ -289,10 +294,17 @@ bool Simulation::neighbor_update_due(real_t moved) const {
 
 // The half kick itself is done per grain inside gather(true), in its pass over the grains.
 void Simulation::check_step(real_t vmax2, int bad) {
-  const bool overlap = diag_.max_overlap_ratio > cfg_.max_overlap;
+  bool overlap = diag_.max_overlap_ratio > cfg_.max_overlap;
   const bool fast = std::sqrt(vmax2) * cfg_.dt > cfg_.max_step_travel * r_min_;
-  // A decomposed run stops on every rank together, each naming its own worst grains.
-  if (decomposed() && !any_rank(bad || overlap || fast)) return;
+  if (decomposed()) {
+    // One exact reduction: the largest overlap of all ranks (the diagnostics are the run's), or
+    // +inf when a rank has a bad or too fast grain. A decomposed run stops on every rank together,
+    // each naming its own worst grains.
+    const real_t all = comm_->max(bad || fast ? std::numeric_limits<real_t>::infinity() : diag_.max_overlap_ratio);
+    if (!std::isinf(all)) diag_.max_overlap_ratio = all;
+    overlap = all > cfg_.max_overlap;
+    if (!overlap && !std::isinf(all)) return;
+  }
   if (bad) blow_up("a position or velocity is not finite (NaN or inf)");
   if (overlap) blow_up("overlap above max_overlap");
   if (fast) blow_up("a grain moves too far in one step");
@@ -444,6 +456,7 @@ std::vector<Simulation::SavedWallHistory> Simulation::saved_wall_history() const
 }
 
 void Simulation::restore_history(std::vector<SavedPairHistory> pairs, std::vector<SavedWallHistory> walls) {
+  ++revision_;
   pending_pairs_ = std::move(pairs);
   pending_walls_ = std::move(walls);
   pending_ = true;

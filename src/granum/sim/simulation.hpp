@@ -114,6 +114,9 @@ class Simulation {
   }
 
   real_t time() const { return time_; }
+  // Counts the changes of the state (steps, force evaluations, grains added or removed): a copy
+  // taken at one revision (a replica) is current while the revision is the same.
+  std::int64_t revision() const { return revision_; }
   std::int64_t step_count() const { return step_; }
   real_t dt() const { return cfg_.dt; }
   void set_dt(real_t dt) { cfg_.dt = dt; }
@@ -285,6 +288,7 @@ class Simulation {
   real_t r_min_ = 0;
   real_t time_ = 0;
   std::int64_t step_ = 0;
+  std::int64_t revision_ = 0;
   bool prepared_ = false;
   bool need_rebuild_ = true;
   bool forces_valid_ = false;

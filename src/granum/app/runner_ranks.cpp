@@ -1,0 +1,43 @@
+// The runner on several MPI ranks (docs/parallel.md): every rank runs the same stages on its share
+// of the grains; what the runner reads of them comes from the replica of all ranks' grains, and
+// decisions that one rank takes by its clock or a signal are agreed by all.
+#include <fmt/format.h>
+
+#include "granum/app/runner.hpp"
+#include "granum/core/error.hpp"
+#include "granum/parallel/comm.hpp"
+
+namespace granum::app {
+
+void Runner::share_out() {
+  if (!o_.comm || o_.comm->size() <= 1) return;
+  // Not yet on several ranks: what reads or steers by every grain each step (docs/parallel.md).
+  auto refuse = [&](const std::string& what) {
+    throw InputError(
+        fmt::format("{}: {} does not run on several MPI ranks yet (docs/parallel.md); run this case "
+                    "without mpirun, with --threads for the cores of one machine",
+                    c_.path, what));
+  };
+  if (!c_.lab_tests.empty()) refuse("a lab test section ([oedometer], [crush])");
+  for (const auto& w : c_.walls)
+    if (w.motion.servo) refuse(fmt::format("the servo of wall '{}'", w.name));
+  for (const auto& st : c_.stages)
+    for (const auto& m : st.walls)
+      if (m.motion.servo) refuse(fmt::format("the servo of wall '{}' in stage '{}'", m.wall, st.name));
+  b_.sim->set_comm(o_.comm);
+}
+
+const sim::Simulation& Runner::view() {
+  if (!decomposed()) return *b_.sim;
+  if (!view_ || view_revision_ != b_.sim->revision()) {
+    view_ = b_.sim->replica();  // collective: every rank asks at the same points
+    view_revision_ = b_.sim->revision();
+  }
+  return *view_;
+}
+
+bool Runner::agreed(bool mine) { return decomposed() ? o_.comm->max(mine ? 1.0 : 0.0) > 0 : mine; }
+
+int Runner::agreed(int mine) { return decomposed() ? static_cast<int>(o_.comm->max(static_cast<double>(mine))) : mine; }
+
+}  // namespace granum::app
