@@ -366,6 +366,7 @@ std::string run_json(const CaseConfig& c, const BuiltCase& b, const RunnerState&
       for (std::size_t k = 1; k + 1 < d.slabs.cut.size(); ++k) j.value({}, d.slabs.cut[k]);
       j.end_array();
       j.value("imbalance", d.imbalance).value("rebalances", d.rebalances).value("halo_width", d.halo_width);
+      j.value("ghosts_rank0", d.ghosts);
     }
     j.end_object();
   }

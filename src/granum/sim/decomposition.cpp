@@ -212,6 +212,7 @@ void Simulation::redistribute(bool reorder) {
   n = p_.n_owned();
   if (reorder && n > 0) p_.permute(cells_.cell_order(p_, cfg_.domain, skin_));
   halo_ = parallel::build_halo(p_, slabs, dec_.halo_width, comm);
+  dec_.ghosts = static_cast<std::int64_t>(p_.n_ghosts());
   sort_all_by_id();
 
   // 3. A row whose second grain is a ghost here also goes to that grain's owner.

@@ -56,6 +56,7 @@ struct DecompositionState {
   double halo_width = 0;  // [m]
   std::int64_t rebalances = 0;
   std::int64_t migrated = 0;  // grains that left this rank, all rebuilds together
+  std::int64_t ghosts = 0;    // this rank's ghosts at the last rebuild
 };
 
 struct Diagnostics {
