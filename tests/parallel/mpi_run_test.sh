@@ -5,7 +5,8 @@
 #     series.csv, tracked.csv and ParaView frames to the serial run's;
 #  2. a run on 2 ranks killed with kill -9 after its first checkpoint and restarted from its folder
 #     on 3 ranks ends with the serial run's bytes;
-#  3. a run whose rank is killed ends (no hang) with a nonzero exit status.
+#  3. a blow-up on 2 ranks ends with exit status 3 and the serial run's report and blown-up frame;
+#  4. a run whose rank is killed ends (no hang) with a nonzero exit status.
 # Usage: mpi_run_test.sh GRANUM MPIEXEC
 set -u
 granum=$1
@@ -62,6 +63,24 @@ mpi -np 3 -x OMP_NUM_THREADS=1 "$granum" restart "$work/killed" -q 2> "$work/res
   { say "FAIL the restart on 3 ranks: $(tail -5 "$work/restart.err")"; fail=1; }
 same "$work/serial" "$work/killed" "killed on 2 ranks, restarted on 3"
 
+# a blow-up (grains far too soft for the pour) on 2 ranks: exit status 3, the serial run's report
+# (the grains named, the causes) and blown-up state
+soft="--set material.glass.youngs_modulus=2e3"
+OMP_NUM_THREADS=1 "$granum" run "$case_file" --out "$work/bs" -q $soft 2> "$work/bs.err"
+mpi -np 2 -x OMP_NUM_THREADS=1 "$granum" run "$case_file" --out "$work/b2" -q $soft 2> "$work/b2.err"
+status=$?
+report() { sed -n '/the simulation blew up/,/^  note:/p' "$1"; }
+if [ $status -ne 3 ]; then
+  say "FAIL a blow-up on 2 ranks exits with $status, not 3: $(tail -3 "$work/b2.err")"
+  fail=1
+elif [ -z "$(report "$work/bs.err")" ] || [ "$(report "$work/bs.err")" != "$(report "$work/b2.err")" ]; then
+  say "FAIL the blow-up report on 2 ranks is not the serial one: $(diff <(report "$work/bs.err") <(report "$work/b2.err") | head -5)"
+  fail=1
+elif ! diff -rq "$work/bs/blowup/blown_up" "$work/b2/blowup/blown_up" > /dev/null; then
+  say "FAIL the blown-up frame on 2 ranks is not the serial one"
+  fail=1
+fi
+
 # a rank that dies: the run must end, with a nonzero status, never hang
 mpi -np 2 -x OMP_NUM_THREADS=1 "$granum" run "$case_file" --out "$work/dies" -q 2> "$work/dies.err" &
 job=$!
@@ -87,5 +106,5 @@ else
   say "a killed rank ends the run with status $status: $(grep -m1 -i "exited\|killed\|signal" "$work/dies.err")"
 fi
 [ "$leftover" -eq 0 ] || { say "FAIL the ranks' scratch folders were left behind"; fail=1; }
-[ $fail -eq 0 ] && say "all passed (1 to 4 ranks, 2 x 2 threads, kill -9 and restart on 3 ranks, a killed rank)"
+[ $fail -eq 0 ] && say "all passed (1 to 4 ranks, 2 x 2 threads, kill -9 and restart on 3 ranks, a blow-up, a killed rank)"
 exit $fail

@@ -183,7 +183,10 @@ std::string keep_blow_up(const Runner& r, const CaseConfig& c, const std::filesy
     good = fmt::format("not kept (the replay failed: {})", e.what());
   }
   std::filesystem::remove_all(ro.out, ec);
-  io::VtkSeries(dir / "blown_up", vo).write_frame(r.sim());
+  // on several ranks, all ranks' grains (collective: every rank keeps its blow-up)
+  const std::unique_ptr<sim::Simulation> all = r.sim().decomposed() ? r.sim().replica() : nullptr;
+  const sim::Simulation& bad = all ? *all : r.sim();
+  io::VtkSeries(dir / "blown_up", vo).write_frame(bad);
   io::CheckpointMeta meta;
   meta.case_path = c.path;
   meta.case_text = c.text;
@@ -191,7 +194,7 @@ std::string keep_blow_up(const Runner& r, const CaseConfig& c, const std::filesy
   meta.seed = c.simulation.seed;
   meta.runner_state = encode(r.state());
   meta.inputs = inputs;
-  io::write_checkpoint(dir / "blown_up.ckpt", r.sim(), meta);
+  io::write_checkpoint(dir / "blown_up.ckpt", bad, meta);
   return fmt::format("kept in {}: the last good step: {}; the blown-up step: blown_up.ckpt and blown_up/particles.pvd",
                      dir.string(), good);
 }

@@ -116,7 +116,8 @@ int finish_or_keep(Runner& r, const fs::path& out, const CaseConfig& c, const fs
     return finish(r, out);
   } catch (const BlowUpError&) {
     try {
-      std::fprintf(stderr, "granum: %s\n", keep_blow_up(r, c, resumed_from).c_str());
+      const std::string kept = keep_blow_up(r, c, resumed_from);
+      if (g_rank == 0) std::fprintf(stderr, "granum: %s\n", kept.c_str());
     } catch (const std::exception& e) {
       std::fprintf(stderr, "granum: warning: the blown-up state could not be kept: %s\n", e.what());
     }

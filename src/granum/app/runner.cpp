@@ -677,7 +677,10 @@ RunOutcome Runner::run(const std::function<bool()>& pause) {
     return miss.empty() ? RunOutcome::completed : RunOutcome::incomplete;
   } catch (const BlowUpError& e) {
     progress_.clear();
-    const std::string why = explain_blow_up(e.what(), c_, sim, st_);  // ranked causes (blowup_report.hpp)
+    // ranked causes (blowup_report.hpp); on several ranks from the rank that met the bad grain,
+    // over the replica of all grains
+    view_revision_ = -1;  // the step that blew up did not count its revision
+    const std::string why = explain_blow_up(agreed_blow_up(e.what()), c_, view(), st_);
     event("blow_up", why);
     // nothing is lost: the lab tests' files hold their rows up to the blow-up
     try {

@@ -162,6 +162,9 @@ class Runner {
   // The whole ranks agree on a decision that one rank takes by its clock or a signal.
   bool agreed(bool mine);
   int agreed(int mine);
+  // The blow-up message of the first rank that found a bad grain (every rank's says which grains
+  // of its own went wrong, or that another rank's did).
+  std::string agreed_blow_up(const std::string& mine);
   Progress progress_;
   std::vector<std::optional<ServoSpec>> servo_;           // per sim wall, from the [[wall]] and started stages
   std::vector<CsvLog> tracks_;                            // per [[track]], open once picked

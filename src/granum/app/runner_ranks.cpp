@@ -40,4 +40,16 @@ bool Runner::agreed(bool mine) { return decomposed() ? o_.comm->max(mine ? 1.0 :
 
 int Runner::agreed(int mine) { return decomposed() ? static_cast<int>(o_.comm->max(static_cast<double>(mine))) : mine; }
 
+std::string Runner::agreed_blow_up(const std::string& mine) {
+  if (!decomposed()) return mine;
+  const parallel::Bytes b(reinterpret_cast<const std::byte*>(mine.data()),
+                          reinterpret_cast<const std::byte*>(mine.data()) + mine.size());
+  const std::vector<parallel::Bytes> all = o_.comm->allgather(b);
+  for (const parallel::Bytes& m : all) {
+    std::string s(reinterpret_cast<const char*>(m.data()), m.size());
+    if (s.find(sim::kOtherRankBlewUp) == std::string::npos) return s;
+  }
+  return mine;
+}
+
 }  // namespace granum::app

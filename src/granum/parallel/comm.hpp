@@ -34,12 +34,13 @@ class Comm {
   // Every rank's `mine`, in rank order.
   virtual std::vector<Bytes> allgather(const Bytes& mine) = 0;
 
-  // Exact reductions over the ranks, built on allgather.
-  double max(double v);
-  double min(double v);
-  std::int64_t sum(std::int64_t v);
+  // Exact reductions over the ranks: here built on allgather; an implementation may use its own
+  // (MpiComm: MPI_Allreduce, exact for a max, a min and integer sums in any order).
+  virtual double max(double v);
+  virtual double min(double v);
+  virtual std::int64_t sum(std::int64_t v);
   // Element-wise integer sums of equal-length vectors.
-  std::vector<std::int64_t> sum(const std::vector<std::int64_t>& v);
+  virtual std::vector<std::int64_t> sum(const std::vector<std::int64_t>& v);
 };
 
 // One rank: the serial run.

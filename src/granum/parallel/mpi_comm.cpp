@@ -77,4 +77,32 @@ std::vector<Bytes> MpiComm::allgather(const Bytes& mine) {
   return out;
 }
 
+double MpiComm::max(double v) {
+  double out = v;
+  ok(MPI_Allreduce(&v, &out, 1, MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce (max)");
+  return out;
+}
+
+double MpiComm::min(double v) {
+  double out = v;
+  ok(MPI_Allreduce(&v, &out, 1, MPI_DOUBLE, MPI_MIN, comm_), "MPI_Allreduce (min)");
+  return out;
+}
+
+std::int64_t MpiComm::sum(std::int64_t v) {
+  std::int64_t out = v;
+  ok(MPI_Allreduce(&v, &out, 1, MPI_INT64_T, MPI_SUM, comm_), "MPI_Allreduce (sum)");
+  return out;
+}
+
+std::vector<std::int64_t> MpiComm::sum(const std::vector<std::int64_t>& v) {
+  // the lengths must agree (a mismatch would be a wrong collective, not a sum)
+  const std::int64_t n = static_cast<std::int64_t>(v.size());
+  if (max(static_cast<double>(n)) != min(static_cast<double>(n)))
+    throw std::logic_error("MpiComm::sum: vectors of different lengths on the ranks");
+  std::vector<std::int64_t> out(v.size());
+  ok(MPI_Allreduce(v.data(), out.data(), as_count(v.size()), MPI_INT64_T, MPI_SUM, comm_), "MPI_Allreduce (sum)");
+  return out;
+}
+
 }  // namespace granum::parallel

@@ -17,6 +17,11 @@ class MpiComm final : public Comm {
   int size() const override { return size_; }
   std::vector<Bytes> exchange(std::vector<Bytes> out) override;
   std::vector<Bytes> allgather(const Bytes& mine) override;
+  // One MPI_Allreduce each: a max, a min and an integer sum are exact in any order.
+  double max(double v) override;
+  double min(double v) override;
+  std::int64_t sum(std::int64_t v) override;
+  std::vector<std::int64_t> sum(const std::vector<std::int64_t>& v) override;
 
  private:
   MPI_Comm comm_;

@@ -252,20 +252,23 @@ void Simulation::reduce_wall_totals() {
   parallel::Bytes mine;
   {
     parallel::Writer w(mine);
-    for (std::size_t r = 0; r < wc_.size(); ++r) {
+    for (const std::int32_t ref : wc_.by_wall_id) {  // this rank's rows in (wall, id) order
+      const auto r = static_cast<std::size_t>(ref);
       if (!wc_.touching[r]) continue;
       const auto& wall = walls_[static_cast<std::size_t>(wc_.w[r])];
       const Vec3 xk = p_.x[static_cast<std::size_t>(wc_.p[r])];
       w.put(WallTotalRow{wc_.w[r], wc_.id[r], wc_.f[r], cross(xk - wall.point, wc_.f[r]) + wc_.t[r]});
     }
   }
+  // every rank's rows, each rank's in order: merged into (wall, id) order
+  auto before = [](const WallTotalRow& a, const WallTotalRow& b) { return a.w != b.w ? a.w < b.w : a.id < b.id; };
   std::vector<WallTotalRow> rows;
   for (const parallel::Bytes& b : comm_->allgather(mine)) {
+    const auto mid = static_cast<std::ptrdiff_t>(rows.size());
     parallel::Reader rd(b);
     while (!rd.done()) rows.push_back(rd.get<WallTotalRow>());
+    std::inplace_merge(rows.begin(), rows.begin() + mid, rows.end(), before);
   }
-  std::sort(rows.begin(), rows.end(),
-            [](const WallTotalRow& a, const WallTotalRow& b) { return a.w != b.w ? a.w < b.w : a.id < b.id; });
   for (auto& w : walls_) {
     w.force = {};
     w.torque = {};

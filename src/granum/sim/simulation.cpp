@@ -294,21 +294,20 @@ bool Simulation::neighbor_update_due(real_t moved) const {
 
 // The half kick itself is done per grain inside gather(true), in its pass over the grains.
 void Simulation::check_step(real_t vmax2, int bad) {
-  bool overlap = diag_.max_overlap_ratio > cfg_.max_overlap;
+  const bool overlap = diag_.max_overlap_ratio > cfg_.max_overlap;  // of this rank's rows
   const bool fast = std::sqrt(vmax2) * cfg_.dt > cfg_.max_step_travel * r_min_;
   if (decomposed()) {
     // One exact reduction: the largest overlap of all ranks (the diagnostics are the run's), or
-    // +inf when a rank has a bad or too fast grain. A decomposed run stops on every rank together,
-    // each naming its own worst grains.
+    // +inf when a rank has a bad or too fast grain. A decomposed run stops on every rank together;
+    // the rank whose grains went wrong names them, the others say so (kOtherRankBlewUp).
     const real_t all = comm_->max(bad || fast ? std::numeric_limits<real_t>::infinity() : diag_.max_overlap_ratio);
     if (!std::isinf(all)) diag_.max_overlap_ratio = all;
-    overlap = all > cfg_.max_overlap;
-    if (!overlap && !std::isinf(all)) return;
+    if (!(all > cfg_.max_overlap)) return;
   }
   if (bad) blow_up("a position or velocity is not finite (NaN or inf)");
   if (overlap) blow_up("overlap above max_overlap");
   if (fast) blow_up("a grain moves too far in one step");
-  if (decomposed()) blow_up("a grain of another rank blew up (its report comes from that rank)");
+  if (decomposed()) blow_up(std::string(kOtherRankBlewUp) + " (its report comes from that rank)");
 }
 
 void Simulation::blow_up(const std::string& what) const {

@@ -22,6 +22,9 @@
 
 namespace granum::sim {
 
+// The blow-up message of a decomposed run's rank whose own grains are fine (Simulation::step).
+inline constexpr const char* kOtherRankBlewUp = "a grain of another rank blew up";
+
 struct SimulationConfig {
   contact::ContactLawConfig law;
   Domain domain;
