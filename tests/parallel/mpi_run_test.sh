@@ -89,8 +89,13 @@ for _ in $(seq 600); do
   sleep 0.1
 done
 sleep 0.5
-victim=$(pgrep -f -- "--out $work/dies" | tail -1)
-[ -n "$victim" ] && kill -9 "$victim"
+victim=$(pgrep -f -- "^$granum run $case_file --out $work/dies" | tail -1)  # a rank, not mpiexec
+if [ -z "$victim" ]; then
+  say "FAIL no rank of the run to kill was found"
+  fail=1
+else
+  kill -9 "$victim"
+fi
 code=0
 timeout 120 tail --pid=$job -f /dev/null || code=124
 wait $job
