@@ -3,10 +3,11 @@
 #  1. the pour and settle of 5,000 grains (tests/parallel/cases/pour_settle.toml) on 2, 3 and 4 ranks
 #     of one thread and on 2 ranks of 2 threads writes byte-identical particles_final.csv,
 #     series.csv, tracked.csv and ParaView frames to the serial run's;
-#  2. a run on 2 ranks killed with kill -9 after its first checkpoint and restarted from its folder
+#  2. a servo-driven plate (tests/parallel/cases/servo_press.toml) on 2 and 3 ranks: the serial bytes;
+#  3. a run on 2 ranks killed with kill -9 after its first checkpoint and restarted from its folder
 #     on 3 ranks ends with the serial run's bytes;
-#  3. a blow-up on 2 ranks ends with exit status 3 and the serial run's report and blown-up frame;
-#  4. a run whose rank is killed ends (no hang) with a nonzero exit status.
+#  4. a blow-up on 2 ranks ends with exit status 3 and the serial run's report and blown-up frame;
+#  5. a run whose rank is killed ends (no hang) with a nonzero exit status.
 # Usage: mpi_run_test.sh GRANUM MPIEXEC
 set -u
 granum=$1
@@ -45,6 +46,21 @@ mpi -np 2 -x OMP_NUM_THREADS=2 "$granum" run "$case_file" --out "$work/r2x2" -q 
   { say "FAIL 2 ranks x 2 threads: $(tail -5 "$work/r2x2.err")"; fail=1; }
 same "$work/serial" "$work/r2x2" "2 ranks x 2 threads"
 leftover=$(ls -d "$TMPDIR"/granum-rank* 2> /dev/null | wc -l)
+
+# a servo (tests/parallel/cases/servo_press.toml): the plate's motion and the stage that ends on its
+# pressure read every rank's wall rows each step
+servo_case=$(dirname "$0")/cases/servo_press.toml
+OMP_NUM_THREADS=1 "$granum" run "$servo_case" --out "$work/sv" -q 2> "$work/sv.err" ||
+  { say "FAIL the serial servo run: $(tail -3 "$work/sv.err")"; fail=1; }
+for n in 2 3; do
+  mpi -np $n -x OMP_NUM_THREADS=1 "$granum" run "$servo_case" --out "$work/sv$n" -q 2> "$work/sv$n.err" ||
+    { say "FAIL the servo on $n ranks: $(tail -3 "$work/sv$n.err")"; fail=1; continue; }
+  for f in particles_final.csv series.csv; do
+    cmp -s "$work/sv/$f" "$work/sv$n/$f" || { say "FAIL the servo on $n ranks: $f differs from the serial run's"; fail=1; }
+  done
+done
+grep -q "stage 'hold' ended .*(condition)" "$work/sv/events.csv" ||
+  { say "FAIL the servo case's plate never reached its pressure: the case no longer tests the servo"; fail=1; }
 
 # kill -9 on 2 ranks after the first checkpoint, restart on 3 ranks
 mpi -np 2 -x OMP_NUM_THREADS=1 "$granum" run "$case_file" --out "$work/killed" -q 2> /dev/null &
@@ -111,5 +127,5 @@ else
   say "a killed rank ends the run with status $status: $(grep -m1 -i "exited\|killed\|signal" "$work/dies.err")"
 fi
 [ "$leftover" -eq 0 ] || { say "FAIL the ranks' scratch folders were left behind"; fail=1; }
-[ $fail -eq 0 ] && say "all passed (1 to 4 ranks, 2 x 2 threads, kill -9 and restart on 3 ranks, a blow-up, a killed rank)"
+[ $fail -eq 0 ] && say "all passed (1 to 4 ranks, 2 x 2 threads, a servo, kill -9 and restart on 3 ranks, a blow-up, a killed rank)"
 exit $fail

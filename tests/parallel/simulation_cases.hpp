@@ -14,6 +14,8 @@
 #include <vector>
 
 #include "granum/core/rng.hpp"
+#include "granum/measure/wall_load.hpp"
+#include "granum/protocol/pressure_servo.hpp"
 #include "helpers.hpp"
 
 namespace granum::test {
@@ -24,6 +26,9 @@ struct Stats {
   std::int64_t grains = 0, contacts = 0, wall_contacts = 0;
   real_t kinetic = 0, rotational = 0, bond_energy = 0, coordination = 0, max_speed = 0, rayleigh = 0;
   real_t max_overlap = 0;  // the diagnostics' largest overlap ratio
+  // the first wall's load and contact stiffness (measure/wall_load.hpp, protocol/pressure_servo.hpp):
+  // over every rank's rows in a decomposed run
+  real_t wall_normal = 0, wall_stiffness = 0, wall_damping = 0;
   sim::BondCounts bonds;
 };
 
@@ -39,6 +44,12 @@ inline Stats stats_of(const sim::Simulation& s) {
   t.max_speed = s.max_speed();
   t.rayleigh = s.rayleigh_step();
   t.max_overlap = s.diagnostics().max_overlap_ratio;
+  if (!s.walls().empty()) {
+    t.wall_normal = measure::wall_load(s, 0).normal;
+    const protocol::WallStiffness k = protocol::wall_contact_stiffness(s, 0);
+    t.wall_stiffness = k.k;
+    t.wall_damping = k.c;
+  }
   t.bonds = s.bond_counts();
   return t;
 }
@@ -147,6 +158,9 @@ inline std::vector<std::string> differences(const Outcome& ref, const Outcome& g
     value(x.max_speed, y.max_speed, "largest speed");
     value(x.rayleigh, y.rayleigh, "Rayleigh step");
     value(x.max_overlap, y.max_overlap, "largest overlap ratio");
+    value(x.wall_normal, y.wall_normal, "normal load on the first wall");
+    value(x.wall_stiffness, y.wall_stiffness, "contact stiffness on the first wall");
+    value(x.wall_damping, y.wall_damping, "contact damping on the first wall");
   };
   stats(ref.stats, got.stats, " at the end");
   differ(ref.series.size() == got.series.size(), "another number of samples");

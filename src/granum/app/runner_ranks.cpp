@@ -11,7 +11,7 @@ namespace granum::app {
 
 void Runner::share_out() {
   if (!o_.comm || o_.comm->size() <= 1) return;
-  // Not yet on several ranks: what reads or steers by every grain each step (docs/parallel.md).
+  // Not yet on several ranks: the lab tests, which read and move by every grain (docs/parallel.md).
   auto refuse = [&](const std::string& what) {
     throw InputError(
         fmt::format("{}: {} does not run on several MPI ranks yet (docs/parallel.md); run this case "
@@ -19,11 +19,6 @@ void Runner::share_out() {
                     c_.path, what));
   };
   if (!c_.lab_tests.empty()) refuse("a lab test section ([oedometer], [crush])");
-  for (const auto& w : c_.walls)
-    if (w.motion.servo) refuse(fmt::format("the servo of wall '{}'", w.name));
-  for (const auto& st : c_.stages)
-    for (const auto& m : st.walls)
-      if (m.motion.servo) refuse(fmt::format("the servo of wall '{}' in stage '{}'", m.wall, st.name));
   b_.sim->set_comm(o_.comm);
 }
 

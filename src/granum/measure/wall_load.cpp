@@ -4,6 +4,15 @@ namespace granum::measure {
 
 WallLoad wall_load(const sim::Simulation& s, int wall) {
   WallLoad out;
+  if (s.decomposed()) {  // every rank's rows, in the same (wall, id) order and with the same terms
+    for (const sim::WallRow& r : s.all_wall_rows()) {
+      if (r.w != wall) continue;
+      out.normal += r.normal;
+      out.total -= r.f;
+      ++out.contacts;
+    }
+    return out;
+  }
   const auto& wc = s.wall_contacts();
   const auto& p = s.particles();
   const auto& w = s.walls()[static_cast<std::size_t>(wall)];

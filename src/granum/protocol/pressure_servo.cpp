@@ -8,25 +8,34 @@
 namespace granum::protocol {
 
 WallStiffness wall_contact_stiffness(const sim::Simulation& s, int wall) {
-  const auto& wc = s.wall_contacts();
-  const auto& p = s.particles();
   const auto& w = s.walls()[static_cast<std::size_t>(wall)];
   WallStiffness out;
-  for (std::int32_t ref : wc.by_wall_id) {
-    const auto r = static_cast<std::size_t>(ref);
-    if (wc.w[r] != wall || !wc.touching[r]) continue;
-    const auto slot = static_cast<std::size_t>(wc.p[r]);
-    const auto& pp = s.pair(w.material, p.material[slot]);
+  // One touching row: its grain's overlap, radius, mass and material.
+  auto add = [&](real_t overlap, real_t radius, real_t mass, int material) {
+    const auto& pp = s.pair(w.material, material);
     contact::ContactGeometry g;
-    g.delta = wc.overlap[r];
-    g.r_eff = p.radius[slot];
-    g.r_min = p.radius[slot];
-    g.length = p.radius[slot];
+    g.delta = overlap;
+    g.r_eff = radius;
+    g.r_min = radius;
+    g.length = radius;
     const contact::NormalResult nr = s.config().law.normal == contact::NormalKind::hertz
                                          ? contact::Hertz::evaluate(g, pp)
                                          : contact::LinearSpring::evaluate(g, pp);
     out.k += nr.s_n;
-    out.c += pp.gamma * std::sqrt(p.mass[slot] * nr.s_n);
+    out.c += pp.gamma * std::sqrt(mass * nr.s_n);
+  };
+  if (s.decomposed()) {  // every rank's rows, in (wall, id) order
+    for (const sim::WallRow& r : s.all_wall_rows())
+      if (r.w == wall) add(r.overlap, r.radius, r.mass, r.material);
+    return out;
+  }
+  const auto& wc = s.wall_contacts();
+  const auto& p = s.particles();
+  for (std::int32_t ref : wc.by_wall_id) {
+    const auto r = static_cast<std::size_t>(ref);
+    if (wc.w[r] != wall || !wc.touching[r]) continue;
+    const auto slot = static_cast<std::size_t>(wc.p[r]);
+    add(wc.overlap[r], p.radius[slot], p.mass[slot], p.material[slot]);
   }
   return out;
 }

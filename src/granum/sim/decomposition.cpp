@@ -20,11 +20,6 @@
 namespace granum::sim {
 
 namespace {
-struct WallTotalRow {
-  int w;
-  ident_t id;
-  Vec3 f, torque;  // the grain's force on the wall's total, and its torque term [N], [N m]
-};
 
 // Per rank: the pair histories, wall histories and bond rows sent there.
 struct Outbox {
@@ -256,17 +251,21 @@ void Simulation::reduce_wall_totals() {
       const auto r = static_cast<std::size_t>(ref);
       if (!wc_.touching[r]) continue;
       const auto& wall = walls_[static_cast<std::size_t>(wc_.w[r])];
-      const Vec3 xk = p_.x[static_cast<std::size_t>(wc_.p[r])];
-      w.put(WallTotalRow{wc_.w[r], wc_.id[r], wc_.f[r], cross(xk - wall.point, wc_.f[r]) + wc_.t[r]});
+      const auto k = static_cast<std::size_t>(wc_.p[r]);
+      Vec3 n;
+      wall.gap(p_.x[k], p_.radius[k], n);
+      w.put(WallRow{wc_.w[r], wc_.id[r], wc_.f[r], cross(p_.x[k] - wall.point, wc_.f[r]) + wc_.t[r], dot(wc_.f[r], n),
+                    wc_.overlap[r], p_.radius[k], p_.mass[k], p_.material[k]});
     }
   }
   // every rank's rows, each rank's in order: merged into (wall, id) order
-  auto before = [](const WallTotalRow& a, const WallTotalRow& b) { return a.w != b.w ? a.w < b.w : a.id < b.id; };
-  std::vector<WallTotalRow> rows;
+  auto before = [](const WallRow& a, const WallRow& b) { return a.w != b.w ? a.w < b.w : a.id < b.id; };
+  std::vector<WallRow>& rows = all_wall_rows_;
+  rows.clear();
   for (const parallel::Bytes& b : comm_->allgather(mine)) {
     const auto mid = static_cast<std::ptrdiff_t>(rows.size());
     parallel::Reader rd(b);
-    while (!rd.done()) rows.push_back(rd.get<WallTotalRow>());
+    while (!rd.done()) rows.push_back(rd.get<WallRow>());
     std::inplace_merge(rows.begin(), rows.begin() + mid, rows.end(), before);
   }
   for (auto& w : walls_) {
@@ -274,7 +273,7 @@ void Simulation::reduce_wall_totals() {
     w.torque = {};
     w.contacts = 0;
   }
-  for (const WallTotalRow& row : rows) {
+  for (const WallRow& row : rows) {
     auto& w = walls_[static_cast<std::size_t>(row.w)];
     w.force -= row.f;
     w.torque -= row.torque;

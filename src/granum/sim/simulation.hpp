@@ -52,6 +52,17 @@ struct SimulationConfig {
 
 // Where a decomposed run stands (sim/decomposition.cpp): its slabs, the imbalance at the last
 // rebuild (largest rank cost over the mean) and how often the slabs were cut.
+// A touching grain-wall row of a decomposed run, with what the wall measurements read of its grain
+// (measure/wall_load.hpp, protocol/pressure_servo.hpp): gathered from every rank each step.
+struct WallRow {
+  int w = 0;
+  ident_t id = -1;
+  Vec3 f, torque;                            // force on the grain [N]; its term of the wall's torque [N m]
+  real_t normal = 0;                         // f . n, n the wall's normal at the grain [N]
+  real_t overlap = 0, radius = 0, mass = 0;  // [m], [m], [kg]
+  int material = 0;
+};
+
 struct DecompositionState {
   int ranks = 1;
   parallel::Slabs slabs;
@@ -106,6 +117,9 @@ class Simulation {
   void set_comm(parallel::Comm* comm);
   bool decomposed() const { return comm_ != nullptr && comm_->size() > 1; }
   const DecompositionState& decomposition() const { return dec_; }
+  // In a decomposed run, the touching wall rows of all ranks in (wall, id) order, as of the last
+  // force evaluation (empty in a serial run: its rows are wall_contacts()).
+  const std::vector<WallRow>& all_wall_rows() const { return all_wall_rows_; }
   // One serial Simulation with every rank's grains (slots in id order), the touching contact and
   // wall rows with their forces and histories, the bonds, walls, clock and diagnostics
   // (sim/replica.cpp): what outputs, checkpoints and measurements read. Collective in a
@@ -310,6 +324,7 @@ class Simulation {
   real_t r_max_ = 0;                       // largest radius of all ranks [m]
   real_t bond_reach_ = 0;                  // longest intact bond (centre distance) at its last evaluation [m]
   std::vector<index_t> all_by_id_;         // owned and ghost slots by id
+  std::vector<WallRow> all_wall_rows_;     // decomposed: every rank's touching wall rows
   std::vector<std::uint8_t> bond_orphan_;  // per bond row: its first grain was removed here (this rank keeps it)
   std::vector<std::size_t> pair_at_;       // grain_at_ with the ghosts (rows of a ghost first grain) in the last share
 };
