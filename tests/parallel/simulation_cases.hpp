@@ -80,7 +80,10 @@ inline std::vector<Stats> run_sampled(sim::Simulation& s, int steps, Act act) {
   for (int k = 0; k < steps; k += 100) {
     s.run(std::min(100, steps - k));
     series.push_back(stats_of(s));
-    if (act) act(s, k + 100);
+    if (act) {  // and again right after it: the statistics of grains just added or removed
+      act(s, k + 100);
+      series.push_back(stats_of(s));
+    }
   }
   return series;
 }
@@ -165,7 +168,7 @@ inline std::vector<std::string> differences(const Outcome& ref, const Outcome& g
   stats(ref.stats, got.stats, " at the end");
   differ(ref.series.size() == got.series.size(), "another number of samples");
   for (std::size_t k = 0; k < ref.series.size() && k < got.series.size() && out.size() < 12; ++k)
-    stats(ref.series[k], got.series[k], " at step " + std::to_string(100 * (k + 1)));
+    stats(ref.series[k], got.series[k], " at sample " + std::to_string(k + 1));
   return out;
 }
 

@@ -46,7 +46,7 @@ Outcome decomposed(const test::SimulationCase& c, int ranks, int threads, std::v
     if (!test::same_bits(o.stats, end)) fails.push_back(me + " has other statistics at the end");
     for (std::size_t k = 0; k < series.size() && k < o.series.size(); ++k)
       if (!test::same_bits(o.series[k], series[k])) {
-        fails.push_back(me + " has other statistics at step " + std::to_string(100 * (k + 1)));
+        fails.push_back(me + " has other statistics at sample " + std::to_string(k + 1));
         break;
       }
   });
@@ -78,6 +78,16 @@ TEST(DecomposedSimulation, APourIntoABoxIsTheSerialRunOnOneToFourRanks) {
   EXPECT_GT(ref.stats.wall_contacts, 20) << "the pour never reached the floor";
   EXPECT_GT(ref.stats.contacts, 100) << "too few contacts to test anything";
   EXPECT_EQ(ref.grains.size(), 400u - 44u + 30u) << "grains removed and added";
+  // With an act, the series has two samples a 100 steps: before the act and after it. Adding grains
+  // (step 2500) leaves the contacts as they are until the next step; removing grains (step 2000)
+  // ends theirs. This holds the serial run itself to the physics, not only to the decomposed one.
+  ASSERT_GE(ref.series.size(), 50u);
+  EXPECT_GT(ref.series[48].contacts, 0);
+  EXPECT_EQ(ref.series[49].contacts, ref.series[48].contacts) << "grains added without a step changed the contacts";
+  EXPECT_EQ(ref.series[49].wall_contacts, ref.series[48].wall_contacts);
+  EXPECT_EQ(ref.series[49].grains, ref.series[48].grains + 30);
+  EXPECT_LT(ref.series[39].contacts, ref.series[38].contacts) << "removed grains kept their contacts";
+  EXPECT_EQ(ref.series[39].grains, ref.series[38].grains - 44);
 }
 
 TEST(DecomposedSimulation, ACollidingPeriodicGasIsTheSerialRunOnOneToFourRanks) {
@@ -191,10 +201,13 @@ void expect_replica_is(const sim::Simulation& ref, const sim::Simulation& r, con
   EXPECT_TRUE(test::same_bits(r.diagnostics().max_overlap_ratio, ref.diagnostics().max_overlap_ratio)) << what;
 }
 
-void check_replica(const test::SimulationCase& c) {
+// At `at` steps (just after the case's own act there) and at the end.
+void check_replica(const test::SimulationCase& c, int at) {
   omp_set_num_threads(1);
   auto ref = c.build();
+  auto ref_mid = c.build();
   test::run_sampled(*ref, c.steps, c.act);
+  test::run_sampled(*ref_mid, at, c.act);
   expect_replica_is(*ref, *ref->replica(), std::string(c.name) + ", serial replica");
   for (int ranks : {1, 3}) {
     std::mutex m;
@@ -202,17 +215,21 @@ void check_replica(const test::SimulationCase& c) {
       omp_set_num_threads(1);
       auto s = c.build();
       s->set_comm(&comm);
-      test::run_sampled(*s, c.steps, c.act);
+      test::run_sampled(*s, at, c.act);  // the case's acts are at or before `at`
+      const auto mid = s->replica();
+      test::run_sampled(*s, c.steps - at, nullptr);
       const auto r = s->replica();
       const std::lock_guard<std::mutex> lock(m);
-      expect_replica_is(*ref, *r,
-                        std::string(c.name) + ", rank " + std::to_string(comm.rank()) + " of " + std::to_string(ranks));
+      const std::string who = ", rank " + std::to_string(comm.rank()) + " of " + std::to_string(ranks);
+      expect_replica_is(*ref_mid, *mid, std::string(c.name) + " at step " + std::to_string(at) + who);
+      expect_replica_is(*ref, *r, std::string(c.name) + who);
     });
   }
 }
 
 }  // namespace
 
-TEST(DecomposedSimulation, TheReplicaOfAPourIsTheSerialRun) { check_replica(test::simulation_cases()[0]); }
+// just after grains were added (the pour at step 2500) or removed (the bar at step 1500), and at the end
+TEST(DecomposedSimulation, TheReplicaOfAPourIsTheSerialRun) { check_replica(test::simulation_cases()[0], 2500); }
 
-TEST(DecomposedSimulation, TheReplicaOfABondedBarIsTheSerialRun) { check_replica(test::simulation_cases()[2]); }
+TEST(DecomposedSimulation, TheReplicaOfABondedBarIsTheSerialRun) { check_replica(test::simulation_cases()[2], 1500); }

@@ -85,8 +85,9 @@ void Simulation::set_external_force(ident_t id, const Vec3& f) {
 }
 
 // Slots from ids after any reorder (called at the end of rebuild() and after a creation). A bond
-// whose grain is gone is marked broken with mode `removed`.
-void Simulation::resolve_bonds() {
+// whose grain is gone is marked broken with mode `removed` (mark_removed; the replica leaves that
+// to the run's next rebuild, as the run itself does, and only leaves such a row out of the gather).
+void Simulation::resolve_bonds(bool mark_removed) {
   const std::size_t n = p_.n_owned(), n_all = p_.size();  // a bond's partner may be a ghost
   ext_.clear();
   if (!ext_by_id_.empty()) {
@@ -109,6 +110,7 @@ void Simulation::resolve_bonds() {
     const bool here = i >= 0 && j >= 0;
     bonds_.i[r] = here ? i : -1;
     bonds_.j[r] = here ? j : -1;
+    if (!here && bonds_.intact[r] && !mark_removed) continue;
     if (!here && bonds_.intact[r]) {
       bonds_.intact[r] = 0;
       bonds_.mode[r] = static_cast<std::uint8_t>(bb::BreakMode::removed);
@@ -123,7 +125,7 @@ void Simulation::resolve_bonds() {
   bonds_.refs.resize(static_cast<std::size_t>(bonds_.start[n_all]));
   std::vector<std::int64_t> fill(bonds_.start.begin(), bonds_.start.end() - 1);
   for (std::size_t r = 0; r < m; ++r) {
-    if (!bonds_.intact[r]) continue;
+    if (!bonds_.intact[r] || bonds_.i[r] < 0) continue;
     bonds_.refs[static_cast<std::size_t>(fill[static_cast<std::size_t>(bonds_.i[r])]++)] =
         static_cast<std::int64_t>(r << 1);
     bonds_.refs[static_cast<std::size_t>(fill[static_cast<std::size_t>(bonds_.j[r])]++)] =

@@ -81,6 +81,8 @@ void Simulation::rebuild() {
     }
     pending_pairs_.clear();
     pending_walls_.clear();
+    held_pairs_.clear();
+    held_walls_.clear();
     pending_ = false;
   } else {
     std::size_t touching = 0, touching_w = 0;

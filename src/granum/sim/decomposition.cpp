@@ -113,8 +113,25 @@ void Simulation::set_comm(parallel::Comm* comm) {
 // are when they wait already), and the rows cleared: the store is about to change under them.
 void Simulation::hold_rows_by_id() {
   if (!pending_) {
-    pending_pairs_ = saved_pair_history();
-    pending_walls_ = saved_wall_history();
+    held_pairs_.clear();
+    held_walls_.clear();
+    for (std::size_t k = 0; k < p_.n_owned() && k + 1 < pc_.first.size(); ++k)
+      for (auto r = static_cast<std::size_t>(pc_.first[k]); r < static_cast<std::size_t>(pc_.first[k + 1]); ++r)
+        if (pc_.touching[r])
+          held_pairs_.push_back(
+              {p_.id[k], p_.id[static_cast<std::size_t>(pc_.j[r])], pc_.f[r], pc_.t_j[r], pc_.hist.get(r)});
+    for (std::size_t r = 0; r < wc_.size(); ++r)
+      if (wc_.touching[r])
+        held_walls_.push_back({wc_.id[r], wc_.w[r], wc_.f[r], wc_.t[r], wc_.x_c[r], wc_.overlap[r], wc_.hist.get(r)});
+    // in the order of saved_pair_history and saved_wall_history
+    std::sort(held_pairs_.begin(), held_pairs_.end(),
+              [](const HeldPair& x, const HeldPair& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
+    std::sort(held_walls_.begin(), held_walls_.end(),
+              [](const HeldWall& x, const HeldWall& y) { return x.w != y.w ? x.w < y.w : x.a < y.a; });
+    pending_pairs_.clear();
+    pending_walls_.clear();
+    for (const HeldPair& x : held_pairs_) pending_pairs_.push_back({x.a, x.b, x.h});
+    for (const HeldWall& x : held_walls_) pending_walls_.push_back({x.a, x.w, x.h});
     pending_ = true;
   }
   pc_.resize(0);
@@ -137,6 +154,8 @@ void Simulation::remove_owned(const std::vector<ident_t>& ids, const std::vector
   // A removed grain's rows end with it (as separated pairs serially).
   std::erase_if(pending_pairs_, [&](const SavedPairHistory& h) { return is_gone(h.a) || is_gone(h.b); });
   std::erase_if(pending_walls_, [&](const SavedWallHistory& h) { return is_gone(h.a); });
+  std::erase_if(held_pairs_, [&](const HeldPair& h) { return is_gone(h.a) || is_gone(h.b); });
+  std::erase_if(held_walls_, [&](const HeldWall& h) { return is_gone(h.a); });
   bond_orphan_.resize(bonds_.size(), 0);
   for (std::size_t r = 0; r < bonds_.size(); ++r)
     if (is_gone(bonds_.id_i[r]) && p_.slot_of(bonds_.id_i[r]) >= 0) bond_orphan_[r] = 1;

@@ -10,21 +10,6 @@
 
 namespace granum::sim {
 
-namespace {
-struct PairRowRecord {
-  ident_t a, b;
-  Vec3 f, t_j;
-  contact::ContactHistory h;
-};
-struct WallRowRecord {
-  ident_t a;
-  int w;
-  Vec3 f, t, x_c;
-  real_t overlap;
-  contact::ContactHistory h;
-};
-}  // namespace
-
 std::unique_ptr<Simulation> Simulation::replica() const {
   auto r = std::make_unique<Simulation>(materials_, cfg_);
   r->walls_ = walls_;
@@ -41,19 +26,34 @@ std::unique_ptr<Simulation> Simulation::replica() const {
   parallel::Writer w(mine);
   w.put(static_cast<std::uint64_t>(n));
   for (std::size_t k = 0; k < n; ++k) w.put(p_.record(k));
-  std::vector<PairRowRecord> pairs;
+  std::vector<HeldPair> pairs;
   for (std::size_t k = 0; k < n && k + 1 < pc_.first.size(); ++k)
     for (auto q = static_cast<std::size_t>(pc_.first[k]); q < static_cast<std::size_t>(pc_.first[k + 1]); ++q)
       if (pc_.touching[q])
         pairs.push_back({p_.id[k], p_.id[static_cast<std::size_t>(pc_.j[q])], pc_.f[q], pc_.t_j[q], pc_.hist.get(q)});
+  pairs.insert(pairs.end(), held_pairs_.begin(), held_pairs_.end());  // rows held while cleared
   w.put(static_cast<std::uint64_t>(pairs.size()));
   for (const auto& x : pairs) w.put(x);
-  std::uint64_t walls = 0;
-  for (std::size_t q = 0; q < wc_.size(); ++q) walls += wc_.touching[q];
-  w.put(walls);
+  std::vector<HeldWall> walls(held_walls_);
   for (std::size_t q = 0; q < wc_.size(); ++q)
     if (wc_.touching[q])
-      w.put(WallRowRecord{wc_.id[q], wc_.w[q], wc_.f[q], wc_.t[q], wc_.x_c[q], wc_.overlap[q], wc_.hist.get(q)});
+      walls.push_back({wc_.id[q], wc_.w[q], wc_.f[q], wc_.t[q], wc_.x_c[q], wc_.overlap[q], wc_.hist.get(q)});
+  w.put(static_cast<std::uint64_t>(walls.size()));
+  for (const auto& x : walls) w.put(x);
+  // Histories waiting by id without rows (after set_comm or a restore): those of owned first
+  // grains, for the replica's checkpoint.
+  std::vector<SavedPairHistory> held;
+  std::vector<SavedWallHistory> held_walls;
+  if (decomposed() && pending_ && held_pairs_.empty() && held_walls_.empty()) {
+    for (const auto& h : pending_pairs_)
+      if (p_.slot_of(h.a) >= 0) held.push_back(h);
+    for (const auto& h : pending_walls_)
+      if (p_.slot_of(h.a) >= 0) held_walls.push_back(h);
+  }
+  w.put(static_cast<std::uint64_t>(held.size()));
+  for (const auto& h : held) w.put(h);
+  w.put(static_cast<std::uint64_t>(held_walls.size()));
+  for (const auto& h : held_walls) w.put(h);
   std::vector<BondRecord> bonds;
   for (std::size_t q = 0; q < bonds_.size(); ++q)
     if (reports_bond(q)) bonds.push_back(record(bonds_, q));
@@ -61,16 +61,20 @@ std::unique_ptr<Simulation> Simulation::replica() const {
   for (const auto& b : bonds) w.put(b);
 
   std::vector<state::GrainRecord> grains;
-  std::vector<PairRowRecord> all_pairs;
-  std::vector<WallRowRecord> all_walls;
+  std::vector<HeldPair> all_pairs;
+  std::vector<HeldWall> all_walls;
   std::vector<BondRecord> all_bonds;
+  std::vector<SavedPairHistory> all_held;
+  std::vector<SavedWallHistory> all_held_walls;
   const std::vector<parallel::Bytes> from =
       decomposed() ? comm_->allgather(mine) : std::vector<parallel::Bytes>{std::move(mine)};
   for (const parallel::Bytes& m : from) {
     parallel::Reader rd(m);
     for (auto c = rd.get<std::uint64_t>(); c > 0; --c) grains.push_back(rd.get<state::GrainRecord>());
-    for (auto c = rd.get<std::uint64_t>(); c > 0; --c) all_pairs.push_back(rd.get<PairRowRecord>());
-    for (auto c = rd.get<std::uint64_t>(); c > 0; --c) all_walls.push_back(rd.get<WallRowRecord>());
+    for (auto c = rd.get<std::uint64_t>(); c > 0; --c) all_pairs.push_back(rd.get<HeldPair>());
+    for (auto c = rd.get<std::uint64_t>(); c > 0; --c) all_walls.push_back(rd.get<HeldWall>());
+    for (auto c = rd.get<std::uint64_t>(); c > 0; --c) all_held.push_back(rd.get<SavedPairHistory>());
+    for (auto c = rd.get<std::uint64_t>(); c > 0; --c) all_held_walls.push_back(rd.get<SavedWallHistory>());
     for (auto c = rd.get<std::uint64_t>(); c > 0; --c) all_bonds.push_back(rd.get<BondRecord>());
   }
   if (decomposed()) r->diag_.max_overlap_ratio = comm_->max(diag_.max_overlap_ratio);
@@ -89,7 +93,7 @@ std::unique_ptr<Simulation> Simulation::replica() const {
 
   // Pair rows by (id_i, id_j), grouped by first slot; the gather lists as rebuild() makes them.
   std::sort(all_pairs.begin(), all_pairs.end(),
-            [](const PairRowRecord& a, const PairRowRecord& b) { return a.a != b.a ? a.a < b.a : a.b < b.b; });
+            [](const HeldPair& a, const HeldPair& b) { return a.a != b.a ? a.a < b.a : a.b < b.b; });
   PairContacts& pc = r->pc_;
   pc.resize(all_pairs.size());
   pc.first.assign(m + 1, 0);
@@ -115,7 +119,7 @@ std::unique_ptr<Simulation> Simulation::replica() const {
 
   // Wall rows by (id, wall), per grain; the (wall, id) order of the totals.
   std::sort(all_walls.begin(), all_walls.end(),
-            [](const WallRowRecord& a, const WallRowRecord& b) { return a.a != b.a ? a.a < b.a : a.w < b.w; });
+            [](const HeldWall& a, const HeldWall& b) { return a.a != b.a ? a.a < b.a : a.w < b.w; });
   WallContacts& wc = r->wc_;
   wc.resize(all_walls.size());
   wc.start.assign(m + 1, 0);
@@ -149,13 +153,21 @@ std::unique_ptr<Simulation> Simulation::replica() const {
   r->skin_ = skin_;
   r->r_min_ = r_min_;
   r->r_max_ = r_max_;
-  r->resolve_bonds();
+  r->resolve_bonds(false);  // a bond of a grain removed since the run's last rebuild stays as it is there
   r->split_shares();
   r->forces_valid_ = true;
   // Stepping the replica would start with a rebuild that carries these histories by id.
   r->pending_pairs_ = r->saved_pair_history();
   r->pending_walls_ = r->saved_wall_history();
   r->pending_ = true;
+  if (!all_held.empty() || !all_held_walls.empty()) {  // with the held histories, in key order
+    r->pending_pairs_.insert(r->pending_pairs_.end(), all_held.begin(), all_held.end());
+    std::sort(r->pending_pairs_.begin(), r->pending_pairs_.end(),
+              [](const auto& a, const auto& b) { return a.a != b.a ? a.a < b.a : a.b < b.b; });
+    r->pending_walls_.insert(r->pending_walls_.end(), all_held_walls.begin(), all_held_walls.end());
+    std::sort(r->pending_walls_.begin(), r->pending_walls_.end(),
+              [](const auto& a, const auto& b) { return a.w != b.w ? a.w < b.w : a.a < b.a; });
+  }
   r->need_rebuild_ = true;
   return r;
 }

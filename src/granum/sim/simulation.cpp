@@ -73,11 +73,15 @@ void Simulation::remove_particles(const std::vector<ident_t>& ids) {
     const index_t s = p_.slot_of(id);
     if (s >= 0) slots.push_back(s);
   }
-  if (slots.empty()) return;
   if (decomposed()) {
-    remove_owned(ids, slots);
+    // every rank: the gathered wall rows lose the removed grains, as the serial rows do
+    std::vector<ident_t> gone(ids);
+    std::sort(gone.begin(), gone.end());
+    std::erase_if(all_wall_rows_, [&](const WallRow& r) { return std::binary_search(gone.begin(), gone.end(), r.id); });
+    if (!slots.empty()) remove_owned(ids, slots);
     return;
   }
+  if (slots.empty()) return;
   // The rows keep their slots valid until the rebuild that need_rebuild_ asks for: the survivors'
   // slots move down (ParticleStore::remove keeps the order), a row with a removed side ends as a
   // separated pair (its history goes with the grain). The rebuild reads the rows' keys from the
@@ -416,15 +420,25 @@ real_t Simulation::max_speed() const {
 }
 
 std::int64_t Simulation::contact_count() const {
-  // the rows of owned first grains: a pair counted on the rank of its lower id (the only one serially)
-  const std::size_t end = pc_.first.size() > p_.n_owned() ? static_cast<std::size_t>(pc_.first[p_.n_owned()]) : 0;
   std::int64_t c = 0;
+  if (decomposed() && pending_) {  // rows held by id (a grain added or removed here): the touching ones
+    for (const auto& h : pending_pairs_) c += p_.slot_of(h.a) >= 0;
+    return comm_->sum(c);
+  }
+  // The rows of owned first grains: a pair counted on the rank of its lower id. Rows come grouped by
+  // first slot, owned slots first; grains added since the last rebuild have no rows yet.
+  const std::size_t last = std::min(p_.n_owned(), pc_.first.empty() ? 0 : pc_.first.size() - 1);
+  const std::size_t end = pc_.first.empty() ? 0 : static_cast<std::size_t>(pc_.first[last]);
   for (std::size_t r = 0; r < end; ++r) c += pc_.touching[r];
   return decomposed() ? comm_->sum(c) : c;
 }
 
 std::int64_t Simulation::wall_contact_count() const {
   std::int64_t c = 0;
+  if (decomposed() && pending_) {  // as contact_count()
+    for (const auto& h : pending_walls_) c += p_.slot_of(h.a) >= 0;
+    return comm_->sum(c);
+  }
   for (auto t : wc_.touching) c += t;
   return decomposed() ? comm_->sum(c) : c;
 }

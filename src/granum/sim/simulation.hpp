@@ -236,10 +236,10 @@ class Simulation {
   bool neighbor_update_due(real_t moved) const;
   void pair_forces();
   void wall_forces();
-  void bond_forces(bool increment);        // increment: advance the bonds over dt (else only rotate)
-  void resolve_bonds();                    // slots of bond rows and external forces, gather lists
-  void gather(bool kick);                  // kick: and second_half (half kick, blow-up checks), in one pass
-  void check_step(real_t vmax2, int bad);  // second_half's blow-up checks
+  void bond_forces(bool increment);              // increment: advance the bonds over dt (else only rotate)
+  void resolve_bonds(bool mark_removed = true);  // slots of bond rows and external forces, gather lists
+  void gather(bool kick);                        // kick: and second_half (half kick, blow-up checks), in one pass
+  void check_step(real_t vmax2, int bad);        // second_half's blow-up checks
   // The loops of a step share out when the case has parallel_min grains (all or none of them: a
   // thread should read what it wrote), else the caller runs them alone.
   std::size_t loop_min() const {
@@ -316,6 +316,23 @@ class Simulation {
   std::vector<SavedPairHistory> pending_pairs_;
   std::vector<SavedWallHistory> pending_walls_;
   bool pending_ = false;  // the next rebuild takes the histories from the pending lists, not the rows
+  // A decomposed run's touching rows of owned first grains with their forces, held by id while the
+  // rows are cleared (a grain added or removed here: hold_rows_by_id), for the replica; the pending
+  // lists are their histories.
+  struct HeldPair {
+    ident_t a, b;
+    Vec3 f, t_j;
+    contact::ContactHistory h;
+  };
+  struct HeldWall {
+    ident_t a;
+    int w;
+    Vec3 f, t, x_c;
+    real_t overlap;
+    contact::ContactHistory h;
+  };
+  std::vector<HeldPair> held_pairs_;
+  std::vector<HeldWall> held_walls_;
   // decomposed run
   parallel::Comm* comm_ = nullptr;
   DecompositionState dec_;
