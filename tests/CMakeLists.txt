@@ -58,10 +58,27 @@ if(GRANUM_MPI)
                                 ${MPIEXEC_EXECUTABLE})
   set_tests_properties(mpi_run PROPERTIES LABELS mpi TIMEOUT 900 ENVIRONMENT
     "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
-  # What does not run on several ranks yet (a lab test) is refused with exit 2 and a message.
-  add_test(NAME mpi_run_refused COMMAND sh -c
-    "d=$(mktemp -d); ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe $<TARGET_FILE:granum> run ${PROJECT_SOURCE_DIR}/examples/oedometer/sample1.toml --out $d/run -q 2>$d/err; rc=$?; cat $d/err; grep -q 'does not run on several MPI ranks yet' $d/err && test $rc -eq 2; ok=$?; rm -rf $d; exit $ok")
-  set_tests_properties(mpi_run_refused PROPERTIES LABELS mpi TIMEOUT 120 ENVIRONMENT
+  # The lab tests on several ranks: Sample 1 and the small granule to breakage give the serial bytes
+  # on 2, 3, 4 ranks and 2 x 2 threads, shortened in make test, as shipped under validate
+  # (tests/parallel/mpi_lab_test.sh)
+  foreach(mode quick full)
+    set(name mpi_lab)
+    set(label mpi)
+    set(limit 900)
+    if(mode STREQUAL "full")
+      set(name mpi_lab_full)
+      set(label "mpi;validate")
+      set(limit 7200)
+    endif()
+    add_test(NAME ${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/parallel/mpi_lab_test.sh $<TARGET_FILE:granum>
+                                  ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples ${mode})
+    set_tests_properties(${name} PROPERTIES LABELS "${label}" TIMEOUT ${limit} ENVIRONMENT
+      "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  endforeach()
+  # `granum check` under mpirun: one report (rank 0's), and the check's exit status
+  add_test(NAME mpi_check COMMAND sh -c
+    "d=$(mktemp -d); ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe $<TARGET_FILE:granum> check ${PROJECT_SOURCE_DIR}/examples/oedometer/sample1.toml > $d/out 2>&1; rc=$?; n=$(grep -c '^ok' $d/out); rm -rf $d; echo \"exit $rc, $n reports\"; test $rc -eq 0 && test $n -eq 1")
+  set_tests_properties(mpi_check PROPERTIES LABELS mpi TIMEOUT 120 ENVIRONMENT
     "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 else()
   add_test(NAME mpi_parallel COMMAND ${CMAKE_COMMAND} -E echo

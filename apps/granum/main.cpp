@@ -26,6 +26,13 @@ static long launched_ranks() {
   return 1;
 }
 
+// This process's rank when started under mpirun (0 otherwise).
+static long launched_rank() {
+  for (const char* v : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"})
+    if (const char* s = std::getenv(v)) return std::strtol(s, nullptr, 10);
+  return 0;
+}
+
 int main(int argc, char** argv) {
   using namespace granum::app;
   CLI::App app{"granum " GRANUM_VERSION " - discrete element method for granular materials", "granum"};
@@ -121,7 +128,13 @@ int main(int argc, char** argv) {
 #endif
   }
   if (*run) return cmd_run(a);
-  if (*check) return cmd_check(a);
+  if (*check) {
+    // under mpirun every rank checks the same case: one report, and every rank's exit status
+    if (launched_ranks() > 1 && launched_rank() != 0 &&
+        (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr)))
+      return exit_runtime;
+    return cmd_check(a);
+  }
   if (*restart) return cmd_restart(a);
   if (*plot) return cmd_plot(plot_dir);
   if (*calibrate) return granum::calibrate::cmd_calibrate(ca);

@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
         {
           std::vector<std::string> fails = test::differences(ref, got);
           if (records != got.grains.size()) fails.push_back("a grain is owned by two ranks");
-          if (comm.size() > 1 && got.migrated == 0) fails.push_back("no grain crossed a cut");
+          if (c.crosses_cuts && comm.size() > 1 && got.migrated == 0) fails.push_back("no grain crossed a cut");
           if (comm.size() > 1 && got.ghosts == 0) fails.push_back("no ghosts");
           for (const auto& f : fails) {
             std::fprintf(stderr, "FAIL %d ranks, %s, rank %d: %s\n", comm.size(), c.name, comm.rank(), f.c_str());

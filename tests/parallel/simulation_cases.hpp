@@ -30,9 +30,12 @@ struct Stats {
   // over every rank's rows in a decomposed run
   real_t wall_normal = 0, wall_stiffness = 0, wall_damping = 0;
   sim::BondCounts bonds;
+  // Simulation::critical_step (a replica's in a decomposed run)
+  real_t critical_dt = 0, critical_mean_springs = 0;
+  std::int64_t critical_id = 0, critical_springs = 0;
 };
 
-inline Stats stats_of(const sim::Simulation& s) {
+inline Stats stats_of(sim::Simulation& s) {
   Stats t;
   t.grains = s.grain_count();
   t.contacts = s.contact_count();
@@ -51,6 +54,11 @@ inline Stats stats_of(const sim::Simulation& s) {
     t.wall_damping = k.c;
   }
   t.bonds = s.bond_counts();
+  const sim::CriticalStep cs = s.critical_step();
+  t.critical_dt = cs.dt;
+  t.critical_mean_springs = cs.mean_springs;
+  t.critical_id = cs.id;
+  t.critical_springs = cs.springs;
   return t;
 }
 
@@ -164,6 +172,10 @@ inline std::vector<std::string> differences(const Outcome& ref, const Outcome& g
     value(x.wall_normal, y.wall_normal, "normal load on the first wall");
     value(x.wall_stiffness, y.wall_stiffness, "contact stiffness on the first wall");
     value(x.wall_damping, y.wall_damping, "contact damping on the first wall");
+    value(x.critical_dt, y.critical_dt, "critical step");
+    value(x.critical_mean_springs, y.critical_mean_springs, "springs a grain (critical step)");
+    count(x.critical_id, y.critical_id, "grain of the critical step");
+    count(x.critical_springs, y.critical_springs, "springs of the critical step's grain");
   };
   stats(ref.stats, got.stats, " at the end");
   differ(ref.series.size() == got.series.size(), "another number of samples");
@@ -235,7 +247,7 @@ inline std::unique_ptr<sim::Simulation> periodic_gas() {
 // A bonded bar of 12 x 3 x 3 touching grains (1 mm), spun and stretched so that bonds break, in
 // free space, cut along its length: bonds span the cuts, break on the ranks of both grains, and
 // their grains fly apart across them.
-inline std::unique_ptr<sim::Simulation> bonded_bar() {
+inline std::unique_ptr<sim::Simulation> unbonded_bar() {
   state::MaterialTable mt;
   mt.add(test::material(1e8, 0.3, 2500, 0.5, 0.3, 0));
   sim::SimulationConfig cfg;
@@ -254,6 +266,10 @@ inline std::unique_ptr<sim::Simulation> bonded_bar() {
         const Vec3 v{1.6 * (i - 5.5) / 5.5, -0.6 * (i - 5.5) / 5.5, 0.1 * (j - 1)};
         s->add_particle({id++, R, 0, x, v, {0, 0, 40.0 * (k - 1)}});
       }
+  return s;
+}
+
+inline sim::BondParams bar_bonds() {
   sim::BondParams b;
   b.kn = 2e11;
   b.ks = 1e11;
@@ -261,7 +277,12 @@ inline std::unique_ptr<sim::Simulation> bonded_bar() {
   b.tensile = {sim::StrengthKind::weibull, 1.5e6, 3};
   b.shear = {sim::StrengthKind::weibull, 2e6, 3};
   b.seed = 5;
-  s->create_bonds(b, 1e-6);
+  return b;
+}
+
+inline std::unique_ptr<sim::Simulation> bonded_bar() {
+  auto s = unbonded_bar();
+  s->create_bonds(bar_bonds(), 1e-6);
   return s;
 }
 
@@ -289,17 +310,30 @@ inline void bar_act(sim::Simulation& s, int step) {
   s.remove_particles(ids);
 }
 
+// The bar of the bonded case, bonded while it runs (on every rank in a decomposed run, Runner's
+// [bonds] at_stage): at step 100 its pairs within 10 um, those across its width and height (its
+// neighbours along it pull apart at 0.29 m/s, 15 um by then), at step 1200 again within 400 um,
+// which bonds the neighbours along it, apart by then; every tenth grain removed at step 1500; at
+// step 2500 within 400 um once more, after bonds broke (one that broke is never made again).
+inline void bar_bond_act(sim::Simulation& s, int step) {
+  if (step == 100) s.create_bonds(bar_bonds(), 1e-5);
+  if (step == 1200 || step == 2500) s.create_bonds(bar_bonds(), 4e-4);
+  bar_act(s, step);
+}
+
 struct SimulationCase {
   const char* name;
   Build build;
   int steps;
   Act act;
+  bool crosses_cuts = true;  // its grains cross the cuts on 2 ranks (the bar bonded as it runs flies apart from them)
 };
 
 inline const std::vector<SimulationCase>& simulation_cases() {
   static const std::vector<SimulationCase> v{{"pour", &pour, 4000, &pour_act},
                                              {"periodic gas", &periodic_gas, 3000, nullptr},
-                                             {"bonded bar", &bonded_bar, 3000, &bar_act}};
+                                             {"bonded bar", &bonded_bar, 3000, &bar_act},
+                                             {"bar bonded while it runs", &unbonded_bar, 3000, &bar_bond_act, false}};
   return v;
 }
 

@@ -62,7 +62,9 @@ Outcome check_on_ranks(const test::SimulationCase& c) {
     for (const auto& f : test::differences(ref, got)) fails.push_back(f);
     for (const auto& f : fails) ADD_FAILURE() << c.name << ", " << ranks << " ranks x " << threads << " threads: " << f;
     if (ranks > 1) {
-      EXPECT_GT(got.migrated, 0) << c.name << ": no grain crossed a cut on " << ranks << " ranks";
+      if (c.crosses_cuts) {
+        EXPECT_GT(got.migrated, 0) << c.name << ": no grain crossed a cut on " << ranks << " ranks";
+      }
       EXPECT_GT(got.ghosts, 0) << c.name << ": no ghosts on " << ranks << " ranks";
     }
   };
@@ -107,20 +109,22 @@ TEST(DecomposedSimulation, ABondedBarThatBreaksIsTheSerialRunOnOneToFourRanks) {
   EXPECT_GT(ref.stats.bonds.removed, 5) << "the removed grains took no bonds with them";
 }
 
-TEST(DecomposedSimulation, BondsAreMadeBeforeTheRunIsDecomposed) {
-  parallel::LocalComm::run(2, [](parallel::Comm& comm) {
-    auto s = test::bonded_bar();
-    s->set_comm(&comm);
-    sim::BondParams b;
-    b.kn = b.ks = 1e11;
-    b.tensile.mean = b.shear.mean = 1e6;
-    try {
-      s->create_bonds(b, 1e-6);
-      ADD_FAILURE() << "no error";
-    } catch (const std::logic_error& e) {
-      EXPECT_NE(std::string(e.what()).find("before the run is decomposed"), std::string::npos) << e.what();
-    }
-  });
+TEST(DecomposedSimulation, BondsMadeWhileItRunsAreTheSerialRunsOnOneToFourRanks) {
+  const Outcome ref = check_on_ranks(test::simulation_cases()[3]);
+  // samples 2k and 2k + 1: before and after the act at step 100 (k + 1)
+  const test::Stats &before = ref.series[0], &made = ref.series[1], &more = ref.series[22], &again = ref.series[23],
+                    &late = ref.series[48];
+  EXPECT_EQ(before.bonds.intact, 0) << "the bar had bonds before its first creation";
+  EXPECT_GT(made.bonds.intact, 100) << "the first creation bonded too few pairs";
+  EXPECT_GT(again.bonds.intact, more.bonds.intact) << "the second creation at step 1200 added no bond";
+  EXPECT_GT(late.bonds.tension + late.bonds.shear, 0) << "no bond broke before the third creation";
+  EXPECT_LT(made.critical_dt, before.critical_dt) << "the bonds did not lower the critical step";
+  std::printf(
+      "bar bonded while it runs: %lld bonds at step 100, %lld more at step 1200, %lld more at step 2500 after "
+      "%lld broke; critical step %.4g s with bonds, %.4g s before\n",
+      static_cast<long long>(made.bonds.intact), static_cast<long long>(again.bonds.intact - more.bonds.intact),
+      static_cast<long long>(ref.series[49].bonds.intact - late.bonds.intact),
+      static_cast<long long>(late.bonds.tension + late.bonds.shear), made.critical_dt, before.critical_dt);
 }
 
 namespace {

@@ -384,7 +384,7 @@ const generate::Granule& granule_of(const CaseConfig& c, std::size_t k, GranuleC
     granule_error(s, e.what());
   }
   std::string saved;
-  if (!s.save.empty()) {
+  if (!s.save.empty() && cache.save) {
     try {
       io::write_granule(s.save, g, s.material);
     } catch (const std::exception& e) {
@@ -496,6 +496,7 @@ BuiltCase build_case(const CaseConfig& c, const BuildOptions& opt) {
   real_t dt_bond = std::numeric_limits<real_t>::max();  // [bonds] (bond_section.hpp)
   b.granules.build = opt.granules;
   b.granules.log = opt.granule_log;
+  b.granules.save = opt.granule_save;
   for (const auto& s : c.sources)
     if (s.kind == SourceKind::granule) check_granule_walls(c, s);
   for (std::size_t k = 0; k < c.sources.size(); ++k) {

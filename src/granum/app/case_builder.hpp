@@ -22,6 +22,7 @@ namespace granum::app {
 struct GranuleCache {
   bool build = true;  // false (granum check): granule sources are neither built nor inserted
   bool log = false;   // each build's progress on stderr (granum run without -q)
+  bool save = true;   // writes the `save = ...` files
   std::map<std::size_t, generate::Granule> built;
   std::vector<std::pair<std::string, std::string>> events;
 };
@@ -41,6 +42,7 @@ struct BuildOptions {
   bool particles = true;     // false for a restart: the checkpoint brings the grains
   bool granules = true;      // false (granum check): granule sources are not built (their size is estimated)
   bool granule_log = false;  // granule builds print their progress on stderr
+  bool granule_save = true;  // granule `save` files are written (on several MPI ranks, by rank 0 alone)
 };
 
 BuiltCase build_case(const CaseConfig& c, const BuildOptions& opt = {});

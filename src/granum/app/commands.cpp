@@ -138,6 +138,7 @@ int cmd_run(const RunArgs& a) {
     set_threads(c.simulation.threads);
     BuildOptions bo;
     bo.granule_log = !a.quiet && g_rank == 0;
+    bo.granule_save = g_rank == 0;  // every rank builds the granule; one writes its file
     BuiltCase b = build_case(c, bo);
     fs::path out = out_dir(a, c);
     if (g_rank != 0) {

@@ -69,6 +69,14 @@ Runner::Runner(const CaseConfig& c, BuiltCase b, RunOptions o)
 
 protocol::LabContext Runner::lab_context() {
   return protocol::LabContext{*b_.sim,
+                              [this]() -> const sim::Simulation& { return view(); },
+                              [this](int w, const Vec3& shift) {
+                                walls::Wall& wall = b_.sim->walls()[static_cast<std::size_t>(w)];
+                                wall.point = wall.point + shift;
+                                wall.displacement = wall.displacement + shift;
+                                b_.sim->invalidate_neighbors();
+                                view_.reset();  // the replica's walls are the old ones
+                              },
                               c_,
                               b_,
                               st_,
@@ -102,6 +110,7 @@ void Runner::set_motion(int w, const MotionSpec& m) {
     st_.servo_t0[static_cast<std::size_t>(w)] = sim.time();
   }
   servo_[static_cast<std::size_t>(w)] = m.servo;
+  view_.reset();  // the replica's walls have the old motion
 }
 
 std::string Runner::summary() {

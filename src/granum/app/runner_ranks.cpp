@@ -11,14 +11,6 @@ namespace granum::app {
 
 void Runner::share_out() {
   if (!o_.comm || o_.comm->size() <= 1) return;
-  // Not yet on several ranks: the lab tests, which read and move by every grain (docs/parallel.md).
-  auto refuse = [&](const std::string& what) {
-    throw InputError(
-        fmt::format("{}: {} does not run on several MPI ranks yet (docs/parallel.md); run this case "
-                    "without mpirun, with --threads for the cores of one machine",
-                    c_.path, what));
-  };
-  if (!c_.lab_tests.empty()) refuse("a lab test section ([oedometer], [crush])");
   b_.sim->set_comm(o_.comm);
 }
 

@@ -19,6 +19,7 @@
 
 #include "granum/app/key_table.hpp"
 #include "granum/core/types.hpp"
+#include "granum/core/vec3.hpp"
 
 namespace granum::sim {
 class Simulation;
@@ -35,9 +36,21 @@ class TableReader;
 
 namespace granum::protocol {
 
-// What the runner lends a lab test while it runs.
+// What the runner lends a lab test while it runs. On several MPI ranks (docs/parallel.md) every
+// rank runs the same hooks with the same calls: a hook reads the grains through view() and moves
+// plates through move_wall() or set_servo(), so that every rank takes the same decisions.
 struct LabContext {
+  // The live run. Its walls (forces included), clock and whole-run statistics (kinetic_energy,
+  // coordination_number, bond_counts, measure::wall_load) are the same on every rank; its grains
+  // and contact rows, on several ranks, are one rank's share: read those through view().
   sim::Simulation& sim;
+  // Every grain of the run with its rows and bonds, slots in id order on several ranks (the
+  // replica, kept until the run changes), the live run itself on one. Sums over grains go in id
+  // order (ParticleStore::by_id) so that both give the same bits. Collective on several ranks.
+  std::function<const sim::Simulation&()> view;
+  // Moves wall `wall` by `shift` [m] (its point and displacement), as placing a plate does, and
+  // has the neighbour lists rebuilt.
+  std::function<void(int wall, const Vec3& shift)> move_wall;
   const app::CaseConfig& c;
   const app::BuiltCase& b;
   const app::RunnerState& st;  // stage index, stage records, stage start time and step

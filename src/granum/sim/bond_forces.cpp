@@ -18,8 +18,7 @@ std::int64_t Simulation::create_bonds(const BondParams& params, real_t gap_toler
   if (!(gap_tolerance >= 0) || !std::isfinite(gap_tolerance))
     throw std::invalid_argument("bond gap_tolerance = " + std::to_string(gap_tolerance) +
                                 ": expected a finite value >= 0 [m]");
-  if (decomposed())  // its cell list holds the owned grains alone: bonds are made before set_comm
-    throw std::logic_error("Simulation::create_bonds: make the bonds before the run is decomposed (set_comm)");
+  if (decomposed()) return create_bonds_on_ranks(params, gap_tolerance);
   if (!prepared_) prepare();
   // Candidates within R_i + R_j + range, from a cell list of its own (the contact one keeps its
   // skin and its rows).

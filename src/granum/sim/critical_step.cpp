@@ -15,8 +15,11 @@
 // moving neighbours is not, for dt near sqrt(m / k_tran), which is why the rule sums the springs
 // and PFC multiplies the result by a safety factor of 0.8. The Rayleigh step, the rule for
 // unbonded Hertzian packings, knows neither the bond stiffness nor how many springs hold a grain.
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "granum/contact/bond/parallel_bond.hpp"
 #include "granum/sim/simulation.hpp"
@@ -26,14 +29,22 @@ namespace granum::sim {
 CriticalStep Simulation::critical_step() {
   if (!prepared_) prepare();
   if (!forces_valid_) compute_forces();  // what the next step would do first: the run is unchanged
-  return rows_critical_step();
+  // on several ranks, over every grain with its rows and bonds (collective)
+  return decomposed() ? replica()->rows_critical_step() : rows_critical_step();
 }
 
 CriticalStep Simulation::rows_critical_step() const {
   if (!prepared_) return {std::numeric_limits<real_t>::infinity(), -1, 0, false, 0};
   const std::size_t n = p_.n_owned();
-  std::vector<real_t> kt(n, 0), kr(n, 0);
-  std::vector<int> springs(n, 0);
+  // Each grain's springs summed by (kind, partner id): the same bits whatever the row order (a
+  // replica's rows are in id order, the run's in cell order).
+  struct Spring {
+    std::size_t k;
+    int kind;  // 0 contact, 1 wall, 2 bond
+    ident_t partner;
+    real_t kt, kr;
+  };
+  std::vector<Spring> sp;
   const int nm = materials_.size();
   auto tangential = [](real_t s_n, const state::PairParams& pp) {
     const real_t k_t = pp.k_t > 0 ? pp.k_t : (pp.kappa > 0 ? s_n / pp.kappa : s_n);
@@ -53,15 +64,13 @@ CriticalStep Simulation::rows_critical_step() const {
                                  p_.inv_inertia[j], p_.v[i], p_.v[j], p_.omega[i], p_.omega[j]);
       const auto& pp = pairs_[static_cast<std::size_t>(p_.material[i] * nm + p_.material[j])];
       const real_t s_n = Normal::evaluate(g, pp).s_n, s_t = tangential(s_n, pp);
-      for (std::size_t k : {i, j}) {
-        kt[k] += s_n + s_t;
-        kr[k] += s_t * p_.radius[k] * p_.radius[k];
-        ++springs[k];
-      }
+      for (auto [k, o] : {std::pair{i, j}, std::pair{j, i}})
+        if (k < n) sp.push_back({k, 0, p_.id[o], s_n + s_t, s_t * p_.radius[k] * p_.radius[k]});
     }
     for (std::size_t r = 0; r < wc_.size(); ++r) {
       if (!wc_.touching[r] || !(wc_.overlap[r] > 0)) continue;
       const auto k = static_cast<std::size_t>(wc_.p[r]);
+      if (k >= n) continue;
       const auto& wall = walls_[static_cast<std::size_t>(wc_.w[r])];
       Vec3 nrm;
       const real_t gap = wall.gap(p_.x[k], p_.radius[k], nrm);
@@ -71,41 +80,48 @@ CriticalStep Simulation::rows_critical_step() const {
       const auto& pp = wall_pairs_[static_cast<std::size_t>(wc_.w[r]) * static_cast<std::size_t>(nm) +
                                    static_cast<std::size_t>(p_.material[k])];
       const real_t s_n = Normal::evaluate(g, pp).s_n, s_t = tangential(s_n, pp);
-      kt[k] += s_n + s_t;
-      kr[k] += s_t * p_.radius[k] * p_.radius[k];
-      ++springs[k];
+      sp.push_back({k, 1, static_cast<ident_t>(wc_.w[r]), s_n + s_t, s_t * p_.radius[k] * p_.radius[k]});
     }
     return 0;
   });
   for (std::size_t b = 0; b < bonds_.size(); ++b) {
     if (!bonds_.intact[b] || bonds_.i[b] < 0 || bonds_.j[b] < 0) continue;
     const contact::bond::Section s = contact::bond::section_of(bonds_.rb[b]);
-    for (index_t slot : {bonds_.i[b], bonds_.j[b]}) {
+    for (auto [slot, other] : {std::pair{bonds_.i[b], bonds_.id_j[b]}, std::pair{bonds_.j[b], bonds_.id_i[b]}}) {
       const auto k = static_cast<std::size_t>(slot);
       if (k >= n) continue;
-      kt[k] += (bonds_.kn[b] + bonds_.ks[b]) * s.area;
-      kr[k] += bonds_.ks[b] * s.area * p_.radius[k] * p_.radius[k] + bonds_.kn[b] * s.i;
-      ++springs[k];
+      sp.push_back({k, 2, other, (bonds_.kn[b] + bonds_.ks[b]) * s.area,
+                    bonds_.ks[b] * s.area * p_.radius[k] * p_.radius[k] + bonds_.kn[b] * s.i});
     }
   }
+  std::sort(sp.begin(), sp.end(), [](const Spring& a, const Spring& b) {
+    return a.k != b.k ? a.k < b.k : a.kind != b.kind ? a.kind < b.kind : a.partner < b.partner;
+  });
   constexpr real_t none = std::numeric_limits<real_t>::infinity();
   CriticalStep out;
   out.dt = none;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (!(p_.inv_mass[k] > 0) || springs[k] == 0) continue;
-    const real_t t_tran = kt[k] > 0 ? std::sqrt(1 / (p_.inv_mass[k] * kt[k])) : none;
-    const real_t t_rot = kr[k] > 0 && p_.inv_inertia[k] > 0 ? std::sqrt(1 / (p_.inv_inertia[k] * kr[k])) : none;
+  for (std::size_t a = 0; a < sp.size();) {
+    const std::size_t k = sp[a].k;
+    real_t kt = 0, kr = 0;
+    int springs = 0;
+    for (; a < sp.size() && sp[a].k == k; ++a, ++springs) {
+      kt += sp[a].kt;
+      kr += sp[a].kr;
+    }
+    if (!(p_.inv_mass[k] > 0)) continue;
+    const real_t t_tran = kt > 0 ? std::sqrt(1 / (p_.inv_mass[k] * kt)) : none;
+    const real_t t_rot = kr > 0 && p_.inv_inertia[k] > 0 ? std::sqrt(1 / (p_.inv_inertia[k] * kr)) : none;
     const real_t t = std::min(t_tran, t_rot);
     if (t < out.dt || (t == out.dt && p_.id[k] < out.id)) {
       out.dt = t;
       out.id = p_.id[k];
-      out.springs = springs[k];
+      out.springs = springs;
       out.rotational = t_rot < t_tran;
     }
   }
-  std::int64_t total = 0;
-  for (int c : springs) total += c;
-  out.mean_springs = n ? static_cast<real_t>(total) / static_cast<real_t>(n) : 0;
+  const auto total = static_cast<std::int64_t>(sp.size());
+  const auto grains = static_cast<std::int64_t>(n);
+  out.mean_springs = grains ? static_cast<real_t>(total) / static_cast<real_t>(grains) : 0;
   return out;
 }
 

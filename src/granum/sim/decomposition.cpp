@@ -317,4 +317,35 @@ index_t Simulation::any_slot_of(ident_t id) const {
   return it != all_by_id_.end() && p_.id[static_cast<std::size_t>(*it)] == id ? *it : -1;
 }
 
+// Bonds made in a decomposed run: the search of the serial run over every rank's grains (the
+// replica, in id order, with every bond there is), so that the same pairs are bonded with the same
+// strengths; each rank keeps the new rows of its own first grains, and the rebuild that follows
+// sends their copies to the second grains' owners and resolves them.
+std::int64_t Simulation::create_bonds_on_ranks(const BondParams& params, real_t gap_tolerance) {
+  std::unique_ptr<Simulation> all = replica();  // collective
+  const BondTable& t = all->bonds();
+  std::vector<std::pair<ident_t, ident_t>> before;
+  before.reserve(t.size());
+  for (std::size_t r = 0; r < t.size(); ++r) before.emplace_back(t.id_i[r], t.id_j[r]);
+  std::sort(before.begin(), before.end());
+  const std::int64_t added = all->create_bonds(params, gap_tolerance);
+  const state::ParticleStore& q = all->particles();
+  bond_orphan_.resize(bonds_.size(), 0);
+  for (std::size_t r = 0; r < t.size(); ++r) {
+    const std::pair<ident_t, ident_t> key{t.id_i[r], t.id_j[r]};
+    if (std::binary_search(before.begin(), before.end(), key)) continue;
+    // the halo must reach every new bond's partner (every rank takes the same maximum)
+    const auto i = static_cast<std::size_t>(q.slot_of(key.first)), j = static_cast<std::size_t>(q.slot_of(key.second));
+    bond_reach_ = std::max(bond_reach_, norm(cfg_.domain.separation(q.x[j], q.x[i])));
+    const index_t s = p_.slot_of(key.first);
+    if (s < 0 || static_cast<std::size_t>(s) >= p_.n_owned()) continue;
+    push_record(bonds_, record(t, r));
+    bond_orphan_.push_back(0);
+  }
+  sort_by_key(bonds_, bond_orphan_);
+  ++revision_;
+  hold_rows_by_id();  // the rebuild resolves the bonds with their partners as ghosts
+  return added;
+}
+
 }  // namespace granum::sim

@@ -149,7 +149,7 @@ std::unique_ptr<Simulation> Simulation::replica() const {
   std::vector<std::uint8_t> none;
   sort_by_key(r->bonds_, none);
 
-  r->prepare();
+  r->prepare(this);
   r->skin_ = skin_;
   r->r_min_ = r_min_;
   r->r_max_ = r_max_;

@@ -130,11 +130,50 @@ void Simulation::remove_particles(const std::vector<ident_t>& ids) {
     wc_.f[r] = wc_.t[r] = {};
     wc_.overlap[r] = 0;
   }
+  // a bond of a removed grain has no slots until the rebuild marks it removed
+  for (std::size_t r = 0; r < bonds_.size(); ++r) {
+    const index_t i = bonds_.i[r], j = bonds_.j[r];
+    const index_t ti = i >= 0 ? to[static_cast<std::size_t>(i)] : -1,
+                  tj = j >= 0 ? to[static_cast<std::size_t>(j)] : -1;
+    bonds_.i[r] = ti >= 0 && tj >= 0 ? ti : -1;
+    bonds_.j[r] = ti >= 0 && tj >= 0 ? tj : -1;
+  }
   p_.remove(slots);
   need_rebuild_ = true;
 }
 
-void Simulation::prepare() {
+void Simulation::prepare(const Simulation* like) {
+  if (like && like->prepared_ && like->walls_.size() == walls_.size()) {
+    // the pair parameters of the same materials and walls (Tsuji's damping is solved for, which
+    // takes milliseconds: a replica for each series row must not)
+    pairs_ = like->pairs_;
+    pair_table_simd_ = like->pair_table_simd_;
+    wall_pairs_ = like->wall_pairs_;
+    wall_pair_table_simd_ = like->wall_pair_table_simd_;
+  } else {
+    prepare_pairs();
+  }
+  r_min_ = std::numeric_limits<real_t>::max();
+  r_max_ = 0;
+  for (std::size_t k = 0; k < p_.n_owned(); ++k) {
+    r_min_ = std::min(r_min_, p_.radius[k]);
+    r_max_ = std::max(r_max_, p_.radius[k]);
+  }
+  if (decomposed()) {  // of all ranks (every rank prepares at the same call)
+    r_min_ = comm_->min(r_min_);
+    r_max_ = comm_->max(r_max_);
+  }
+  if (r_min_ == std::numeric_limits<real_t>::max()) r_min_ = 0;
+  skin_ = cfg_.skin > 0 ? cfg_.skin : 0.2 * r_min_;
+  // the thread count of the caller's OpenMP setting (--threads), as an OpenMP loop here would use
+  if (team_->size() != omp_get_max_threads()) {
+    team_ = std::make_unique<Team>(omp_get_max_threads());
+    cells_.set_team(team_.get());
+  }
+  prepared_ = true;
+}
+
+void Simulation::prepare_pairs() {
   const int nm = materials_.size();
   pairs_.resize(static_cast<std::size_t>(nm * nm));
   for (int a = 0; a < nm; ++a)
@@ -154,24 +193,6 @@ void Simulation::prepare() {
       wall_pairs_[w * static_cast<std::size_t>(nm) + static_cast<std::size_t>(m)] =
           pairs_[static_cast<std::size_t>(walls_[w].material * nm + m)];
   wall_pair_table_simd_ = simd_pair_table(wall_pairs_);
-  r_min_ = std::numeric_limits<real_t>::max();
-  r_max_ = 0;
-  for (std::size_t k = 0; k < p_.n_owned(); ++k) {
-    r_min_ = std::min(r_min_, p_.radius[k]);
-    r_max_ = std::max(r_max_, p_.radius[k]);
-  }
-  if (decomposed()) {  // of all ranks (every rank prepares at the same call)
-    r_min_ = comm_->min(r_min_);
-    r_max_ = comm_->max(r_max_);
-  }
-  if (r_min_ == std::numeric_limits<real_t>::max()) r_min_ = 0;
-  skin_ = cfg_.skin > 0 ? cfg_.skin : 0.2 * r_min_;
-  // the thread count of the caller's OpenMP setting (--threads), as an OpenMP loop here would use
-  if (team_->size() != omp_get_max_threads()) {
-    team_ = std::make_unique<Team>(omp_get_max_threads());
-    cells_.set_team(team_.get());
-  }
-  prepared_ = true;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -168,7 +168,8 @@ class Simulation {
   // Critical step of the current packing from every touching contact and intact bond in parallel
   // (sim/critical_step.cpp): the bound that counts bonds and coordination. critical_step()
   // evaluates the forces first when they are stale (as the next step would); rows_critical_step()
-  // reads the rows of the last evaluation as they are (a blow-up report).
+  // reads the rows of the last evaluation as they are (a blow-up report), in one process: a
+  // decomposed run's critical_step() reads its replica.
   CriticalStep critical_step();
   CriticalStep rows_critical_step() const;
 
@@ -207,7 +208,8 @@ class Simulation {
   // owned grains whose surface gap is <= gap_tolerance [m] (touching and overlapping pairs too)
   // and that has no bond row yet (a bond, once broken, is never re-created). The new bonds are
   // force- and moment-free. Returns the number created. Throws std::invalid_argument on bad
-  // parameters.
+  // parameters. Collective in a decomposed run: the search runs over every rank's grains
+  // (sim/decomposition.cpp) and makes the serial run's bonds.
   std::int64_t create_bonds(const BondParams& params, real_t gap_tolerance);
   const BondTable& bonds() const { return bonds_; }
   BondCounts bond_counts() const;
@@ -227,7 +229,10 @@ class Simulation {
   const char* pair_kernel() const;
 
  private:
-  void prepare();
+  // Pair parameters, radii, skin, team; the pair parameters copied from `like` (a prepared run of the
+  // same materials and walls) when given.
+  void prepare(const Simulation* like = nullptr);
+  void prepare_pairs();
   void rebuild();
   void keep_positions();  // x_at_rebuild_ or x_at_rebuild_f_
   void split_shares();
@@ -268,6 +273,7 @@ class Simulation {
   void sort_all_by_id();
   index_t any_slot_of(ident_t id) const;  // owned or ghost slot of an id, or -1
   bool reports_bond(std::size_t r) const;
+  std::int64_t create_bonds_on_ranks(const BondParams& params, real_t gap_tolerance);
 
   state::MaterialTable materials_;
   SimulationConfig cfg_;

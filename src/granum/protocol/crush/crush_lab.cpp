@@ -70,13 +70,14 @@ void CrushLab::integrate(const sim::Simulation& sim) {
 // The start of the approach: the plates are checked (not inside the granule) and put at their
 // gaps; s = 0 is where the plate gap equals the granule's extent along the axis.
 void CrushLab::start_approach(LabContext& x) {
-  sim::Simulation& sim = x.sim;
-  const auto& p = sim.particles();
+  const sim::Simulation& sim = x.sim;
+  const sim::Simulation& all = x.view();  // every grain; dropped by the first move_wall
+  const auto& p = all.particles();
   if (p.n_owned() == 0)
     throw InputError(fmt::format("{}: [crush]: no grains between the plates at the start of the approach", e_.where));
-  auto& walls = sim.walls();
-  walls::Wall& top = walls[static_cast<std::size_t>(top_)];
-  walls::Wall& bot = walls[static_cast<std::size_t>(bottom_)];
+  const auto& walls = sim.walls();
+  const walls::Wall& top = walls[static_cast<std::size_t>(top_)];
+  const walls::Wall& bot = walls[static_cast<std::size_t>(bottom_)];
   double d_sum = 0, mass = 0, vol = 0, lo = std::numeric_limits<double>::max(), hi = -lo;
   double gap_top = lo, gap_bot = lo;
   std::int64_t worst_top = -1, worst_bot = -1;
@@ -100,6 +101,7 @@ void CrushLab::start_approach(LabContext& x) {
     }
   }
   const double n = static_cast<double>(p.n_owned());
+  const auto grains = static_cast<std::int64_t>(p.n_owned());
   r_.d_mean = d_sum / n;
   const double tol = e_.start_tolerance > 0 ? e_.start_tolerance : 0.01 * r_.d_mean;
   if (gap_top < -tol)
@@ -116,17 +118,18 @@ void CrushLab::start_approach(LabContext& x) {
   // mode top: the bottom plate touches the granule, the top one is `want` above it; symmetric:
   // each is want / 2 away. A plate nearer than that stays where it is.
   const double want_top = e_.symmetric ? 0.5 * want : want, want_bot = e_.symmetric ? 0.5 * want : 0.0;
-  auto place = [&](walls::Wall& w, double gap, double target, const char* which) {
+  // the stored energies and the kinetic energy now: moving a plate changes no row before the next step
+  const double e_ref =
+      measure::contact_energy(all).total() + crush::bond_energy(sim) + sim.kinetic_energy() + sim.rotational_energy();
+  auto place = [&](int wall, double gap, double target, const char* which) {
     if (!(gap > target)) return;
-    const Vec3 shift = (gap - target) * w.normal;  // along its normal, towards the granule
-    w.point = w.point + shift;
-    w.displacement = w.displacement + shift;
+    const walls::Wall& w = walls[static_cast<std::size_t>(wall)];
+    x.move_wall(wall, (gap - target) * w.normal);  // along its normal, towards the granule
     x.event("crush_place", fmt::format("{} plate '{}' moved by {:.6g} m to {:.4g} m from the granule", which, w.name,
                                        gap - target, target));
   };
-  place(top, gap_top, want_top, "top");
-  place(bot, gap_bot, want_bot, "bottom");
-  sim.invalidate_neighbors();
+  place(top_, gap_top, want_top, "top");
+  place(bottom_, gap_bot, want_bot, "bottom");
   r_.started = true;
   r_.t0 = sim.time();
   r_.h_ref = hi - lo;
@@ -135,10 +138,9 @@ void CrushLab::start_approach(LabContext& x) {
   r_.margin = e_.stop_margin >= 0 ? e_.stop_margin : 0.02 * r_.d;
   r_.mass = mass;
   r_.volume = vol;
-  r_.grains = static_cast<std::int64_t>(p.n_owned());
+  r_.grains = grains;
   r_.bonds0 = crush::bond_counts(sim).intact;
-  r_.e_ref =
-      measure::contact_energy(sim).total() + crush::bond_energy(sim) + sim.kinetic_energy() + sim.rotational_energy();
+  r_.e_ref = e_ref;
   r_.work = 0;
   r_.f_top_prev = top.force;
   r_.f_bot_prev = bot.force;
@@ -176,7 +178,7 @@ CrushRow CrushLab::measure_row(LabContext& x) {
   row.broken_tension = bc.broken_tension;
   row.broken_shear = bc.broken_shear;
   row.work = r_.work;
-  row.e_contact = measure::contact_energy(sim).total();
+  row.e_contact = measure::contact_energy(x.view()).total();
   row.e_bond = crush::bond_energy(sim);
   row.e_kin = sim.kinetic_energy() + sim.rotational_energy();
   // I = (v / d) d_mean sqrt(rho / p), p = F / (pi d^2 / 4); v the plates' relative speed

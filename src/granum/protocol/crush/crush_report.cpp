@@ -150,7 +150,7 @@ void CrushLab::summary_json(app::JsonWriter& j, LabContext& x) const {
         .end_object();
     j.value("final_s", c.s).value("broken_tension", c.broken_tension).value("broken_shear", c.broken_shear);
   }
-  const measure::Fragments fr = fragments_now(x.sim);
+  const measure::Fragments fr = fragments_now(x.view());
   j.begin_object("fragments")
       .value("count", static_cast<std::int64_t>(fr.count))
       .value("single_grains", static_cast<std::int64_t>(fr.singles))
@@ -183,7 +183,7 @@ std::string CrushLab::summary_text(LabContext& x) const {
         "  Hertz fit F = (1/3) E* sqrt(d) s^1.5 from {:g} to {:g} F_B ({} rows): E_eff = {:.4g} MPa, log-log "
         "slope {:.3f}\n",
         e_.hertz_fit_from, e_.hertz_fit_to, res.hertz.points, res.hertz.e_eff / 1e6, res.hertz.slope);
-  const measure::Fragments fr = fragments_now(x.sim);
+  const measure::Fragments fr = fragments_now(x.view());
   s += fmt::format("  fragments: {} ({} single grains), largest {:.4g} % of the mass\n", fr.count, fr.singles,
                    100 * fr.largest_fraction);
   if (res.rows_inertial || res.rows_balance)

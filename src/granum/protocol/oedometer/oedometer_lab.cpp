@@ -36,10 +36,17 @@ measure::OedometerCell cell_of(const OedometerSpec& e, int top, int bottom, int 
   return cell;
 }
 
+// Sums over the grains in id order: the same bits on any rank count (LabContext::view).
 double mean_diameter(const state::ParticleStore& p) {
   double d = 0;
-  for (std::size_t k = 0; k < p.n_owned(); ++k) d += 2 * p.radius[k];
+  for (index_t k : p.by_id()) d += 2 * p.radius[static_cast<std::size_t>(k)];
   return p.n_owned() ? d / static_cast<double>(p.n_owned()) : 0;
+}
+
+double total_mass(const state::ParticleStore& p) {
+  double m = 0;
+  for (index_t k : p.by_id()) m += p.mass[static_cast<std::size_t>(k)];
+  return m;
 }
 
 bool loads(Branch b) { return b == Branch::load || b == Branch::reload; }
@@ -81,15 +88,13 @@ Branch OedometerLab::branch_of(const LabContext& x, std::uint32_t stage) const {
 }
 
 void OedometerLab::start_reference(LabContext& x) {
-  const sim::Simulation& sim = x.sim;
+  const sim::Simulation& sim = x.view();
   const auto o = measure::measure_oedometer(sim, cell_of(e_, top_, bottom_, side_));
   const walls::Wall& bot = sim.walls()[static_cast<std::size_t>(bottom_)];
   const auto& p = sim.particles();
-  double top = 0, mass = 0;
-  for (std::size_t k = 0; k < p.n_owned(); ++k) {
-    top = std::max(top, dot(p.x[k] - bot.point, bot.normal) + p.radius[k]);
-    mass += p.mass[k];
-  }
+  double top = 0;
+  for (std::size_t k = 0; k < p.n_owned(); ++k) top = std::max(top, dot(p.x[k] - bot.point, bot.normal) + p.radius[k]);
+  const double mass = total_mass(p);
   const double area = e_.area();
   r_.started = true;
   r_.t0 = sim.time();
@@ -119,27 +124,28 @@ void OedometerLab::start_reference(LabContext& x) {
 // sample: the seating then starts from a small gap at a quasi-static speed instead of a long
 // approach through empty space.
 void OedometerLab::seat_plate(LabContext& x) {
-  sim::Simulation& sim = x.sim;
-  walls::Wall& w = sim.walls()[static_cast<std::size_t>(top_)];
-  const auto& p = sim.particles();
-  double gap = std::numeric_limits<double>::max();
-  for (std::size_t k = 0; k < p.n_owned(); ++k) {
-    Vec3 n;
-    gap = std::min(gap, static_cast<double>(w.gap(p.x[k], p.radius[k], n)));
+  const sim::Simulation& sim = x.sim;
+  const walls::Wall& w = sim.walls()[static_cast<std::size_t>(top_)];
+  double gap = std::numeric_limits<double>::max(), want = 0;
+  std::size_t grains = 0;
+  {
+    const auto& p = x.view().particles();  // not used past move_wall, which drops the replica
+    grains = p.n_owned();
+    for (std::size_t k = 0; k < p.n_owned(); ++k) {
+      Vec3 n;
+      gap = std::min(gap, static_cast<double>(w.gap(p.x[k], p.radius[k], n)));
+    }
+    want = e_.seat_gap > 0 ? e_.seat_gap : 0.05 * mean_diameter(p);
   }
-  const double want = e_.seat_gap > 0 ? e_.seat_gap : 0.05 * mean_diameter(p);
   r_.seating = true;
   r_.seat_moved = 0;
   r_.seat_z0 = sim.coordination_number();
   r_.seat_zmin = r_.seat_zmin_sampled = r_.seat_z0;
   r_.seat_zsum = r_.seat_zn = 0;
   r_.seat_zt0 = sim.time();
-  if (p.n_owned() == 0 || !(gap > want)) return;
-  const Vec3 shift = (gap - want) * w.normal;  // the normal points into the sample
-  w.point = w.point + shift;
-  w.displacement = w.displacement + shift;
+  if (grains == 0 || !(gap > want)) return;
+  x.move_wall(top_, (gap - want) * w.normal);  // the normal points into the sample
   r_.seat_moved = gap - want;
-  sim.invalidate_neighbors();
   x.event("seat", fmt::format("top plate lowered by {:.6g} m to {:.4g} m above the highest grain; coordination {:.4f}",
                               gap - want, want, r_.seat_z0));
 }
@@ -148,10 +154,9 @@ void OedometerLab::seat_plate(LabContext& x) {
 // measures their creep as compression, and the coordination it reports falls with it.
 void OedometerLab::warn_if_moving(LabContext& x) {
   const sim::Simulation& sim = x.sim;
-  const auto& p = sim.particles();
+  const auto& p = x.view().particles();
   if (p.n_owned() == 0) return;
-  double mass = 0;
-  for (std::size_t j = 0; j < p.n_owned(); ++j) mass += p.mass[j];
+  const double mass = total_mass(p);
   const double n = static_cast<double>(p.n_owned());
   const double v = step_speed(x, 0);
   const double rest = 0.5 * (mass / n) * v * v;
@@ -174,10 +179,9 @@ void OedometerLab::warn_if_moving(LabContext& x) {
 // against 19 % at this speed.)
 double OedometerLab::step_speed(LabContext& x, int k) const {
   if (e_.max_speed > 0) return e_.max_speed;
-  const sim::Simulation& sim = x.sim;
+  const sim::Simulation& sim = x.view();
   const auto o = measure::measure_oedometer(sim, cell_of(e_, top_, bottom_, side_));
-  double mass = 0;
-  for (std::size_t j = 0; j < sim.particles().n_owned(); ++j) mass += sim.particles().mass[j];
+  const double mass = total_mass(sim.particles());
   const double rho = o.grain_volume > 0 ? mass / o.grain_volume : 0;
   const double d = mean_diameter(sim.particles());
   const double p = k == 0 ? e_.programme[0].pressure
@@ -231,7 +235,7 @@ void OedometerLab::resume(LabContext& x) {
 }
 
 CurveRow OedometerLab::measure_row(LabContext& x, double& inertial, double& balance) const {
-  const sim::Simulation& sim = x.sim;
+  const sim::Simulation& sim = x.view();
   const auto o = measure::measure_oedometer(sim, cell_of(e_, top_, bottom_, side_));
   const double area = e_.area();
   const double u = r_.started ? top_displacement(sim) - r_.u0 : 0;
@@ -243,9 +247,7 @@ CurveRow OedometerLab::measure_row(LabContext& x, double& inertial, double& bala
   const double rate =
       o.height > 0 ? std::fabs(dot(top.velocity, top.normal) + dot(bot.velocity, bot.normal)) / o.height : 0;
   const auto& p = sim.particles();
-  double mass = 0;
-  for (std::size_t k = 0; k < p.n_owned(); ++k) mass += p.mass[k];
-  const double rho = o.grain_volume > 0 ? mass / o.grain_volume : 0;
+  const double rho = o.grain_volume > 0 ? total_mass(p) / o.grain_volume : 0;
   inertial = o.p_top > 0 ? rate * mean_diameter(p) * std::sqrt(rho / o.p_top) : nan;
   balance = o.p_bottom > 0 ? (o.p_top + o.weight / area - o.f_side_z / area - o.p_bottom) / o.p_bottom : nan;
   CurveRow row;
@@ -263,7 +265,7 @@ CurveRow OedometerLab::measure_row(LabContext& x, double& inertial, double& bala
 }
 
 std::string OedometerLab::series_columns(LabContext& x) {
-  const sim::Simulation& sim = x.sim;
+  const sim::Simulation& sim = x.view();
   const auto o = measure::measure_oedometer(sim, cell_of(e_, top_, bottom_, side_));
   double inertial = 0, balance = 0;
   CurveRow row = measure_row(x, inertial, balance);
@@ -354,7 +356,8 @@ bool OedometerLab::stage_done(LabContext& x, const app::StageSpec&) {
   const double target = e_.programme[static_cast<std::size_t>(k)].pressure;
   for (std::size_t j = 0; j < r_.samples.size(); j += 3)
     if (std::fabs(r_.samples[j + 2] - target) > e_.pressure_tolerance * target) return false;
-  const double h = r_.h_ref > 0 ? r_.h_ref : measure::measure_oedometer(sim, cell_of(e_, top_, bottom_, side_)).height;
+  const double h =
+      r_.h_ref > 0 ? r_.h_ref : measure::measure_oedometer(x.view(), cell_of(e_, top_, bottom_, side_)).height;
   const double rate = std::fabs(r_.samples[r_.samples.size() - 2] - r_.samples[1]) / (h * (t - t_old));
   return rate < e_.settlement_rate;
 }

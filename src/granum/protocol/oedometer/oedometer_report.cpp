@@ -260,7 +260,7 @@ void OedometerLab::summary_json(app::JsonWriter& j, LabContext& x) const {
   j.value("max_inertial_number", r_.max_inertial).value("rows_above_inertial_limit", r_.rows_inertial);
   j.value("max_balance", r_.max_balance).value("rows_above_balance_limit", r_.rows_balance);
   j.value("quasi_static", r_.rows_inertial == 0 && r_.rows_balance == 0);
-  j.value("grains_now", static_cast<std::int64_t>(x.sim.particles().n_owned()));
+  j.value("grains_now", static_cast<std::int64_t>(x.view().particles().n_owned()));
   j.end_object();
 }
 
@@ -294,10 +294,11 @@ std::string OedometerLab::summary_text(LabContext&) const {
   s += fmt::format("  C_c = {}, C_s = {}, E_ur = {} MPa, K0 at the target = {}\n", num(res.c_c, "{:.4f}"),
                    num(res.c_s, "{:.4f}"), num(res.e_ur / 1e6, "{:.4g}"), num(res.k0_target, "{:.3f}"));
   if (e_.is_programme())
-    s += fmt::format("  seating at {:g} kPa: coordination {:.3f}, least {:.3f} over {:g} ms ({:.2g} % lower; "
-                     "least sample {:.3f})\n",
-                     e_.seating_pressure / 1e3, r_.seat_z0, r_.seat_zmin, 1e3 * e_.settle_window,
-                     r_.seat_z0 > 0 ? 100 * (1 - r_.seat_zmin / r_.seat_z0) : 0.0, r_.seat_zmin_sampled);
+    s += fmt::format(
+        "  seating at {:g} kPa: coordination {:.3f}, least {:.3f} over {:g} ms ({:.2g} % lower; "
+        "least sample {:.3f})\n",
+        e_.seating_pressure / 1e3, r_.seat_z0, r_.seat_zmin, 1e3 * e_.settle_window,
+        r_.seat_z0 > 0 ? 100 * (1 - r_.seat_zmin / r_.seat_z0) : 0.0, r_.seat_zmin_sampled);
   if (r_.rows_inertial || r_.rows_balance)
     s += fmt::format("  NOT quasi-static: max inertial number {:.3g}, max imbalance {:.3g}\n", r_.max_inertial,
                      r_.max_balance);
