@@ -4,7 +4,9 @@
 # (examples/granule/granule-small.toml) on 2, 3 and 4 ranks of one thread and on 2 ranks of 2
 # threads write the serial run's bytes: particles_final.csv, series.csv, the lab test's files
 # (oedometer.csv, oedometer_steps.csv, tracked.csv; crush.csv), the ParaView frames, and the lab
-# test's summary in run.json.
+# test's summary in run.json. A run on 2 ranks restarted on 3 ranks from a checkpoint taken inside
+# a lab test's stage (the oedometer's seat, the crushing test's compression) ends with the same
+# files.
 #   quick (test mpi_lab, label mpi, in make test): both cases shortened with --set, each through
 #     every stage of its test: Sample 1 with a quarter of its sand in a shallow layer, poured until
 #     the grains move at a few cm/s, seated and loaded to 12.5 and 25 kPa and unloaded to 12.5 kPa;
@@ -50,7 +52,7 @@ same() {  # same REF DIR WHAT FILES...
       fail=1
     fi
   done
-  if ! diff -rq "$ref/vtk" "$dir/vtk" > /dev/null; then
+  if [ "${frames:-yes}" = yes ] && ! diff -rq "$ref/vtk" "$dir/vtk" > /dev/null; then
     say "FAIL $what: ParaView frames differ: $(diff -rq "$ref/vtk" "$dir/vtk" | head -3)"
     fail=1
   fi
@@ -60,10 +62,11 @@ same() {  # same REF DIR WHAT FILES...
   fi
 }
 
-# CASE NAME "SETS" FILES...: the serial run, then 2, 3, 4 ranks and 2 ranks x 2 threads
+# CASE NAME "SETS" STEP FILES...: the serial run, then 2, 3, 4 ranks and 2 ranks x 2 threads, then a
+# run on 2 ranks restarted on 3 from its checkpoint at STEP
 check_case() {
-  local case_file=$1 name=$2 sets=$3 n
-  shift 3
+  local case_file=$1 name=$2 sets=$3 step=$4 n
+  shift 4
   local t0=$SECONDS
   # shellcheck disable=SC2086  # the --set words
   OMP_NUM_THREADS=1 "$granum" run "$case_file" $sets --out "$work/$name" -q 2> "$work/$name.err"
@@ -91,6 +94,25 @@ check_case() {
     grep -q "\"ranks\": $np" "$work/$name-$n/run.json" || { say "FAIL $name on $n ranks: run.json does not record $np ranks"; fail=1; }
     say "$name: $n ranks in $((SECONDS - t0)) s"
   done
+  local ckpt
+  ckpt=$(printf "%s/%s-ck/checkpoints/step_%012d.ckpt" "$work" "$name" "$step")
+  # shellcheck disable=SC2086
+  mpi -np 2 -x OMP_NUM_THREADS=1 "$granum" run "$case_file" $sets --set output.checkpoint_steps="$step" \
+    --set output.checkpoint_keep=1000 --out "$work/$name-ck" -q 2> "$work/$name-ck.err"
+  if [ ! -e "$ckpt" ]; then
+    say "FAIL $name on 2 ranks wrote no checkpoint at step $step: $(tail -3 "$work/$name-ck.err")"
+    fail=1
+    return
+  fi
+  mpi -np 3 -x OMP_NUM_THREADS=1 "$granum" restart "$ckpt" --out "$work/$name-re" -q 2> "$work/$name-re.err"
+  local got=$?
+  if [ $got -ne $rc ]; then
+    say "FAIL $name restarted on 3 ranks: exit $got, the serial run's $rc: $(tail -5 "$work/$name-re.err")"
+    fail=1
+    return
+  fi
+  # (its frames start anew in the new folder: not compared)
+  frames=no same "$work/$name" "$work/$name-re" "$name on 2 ranks restarted on 3 from step $step" "$@"
 }
 
 oedo=$examples/oedometer/sample1.toml
@@ -103,12 +125,16 @@ if [ "$mode" = quick ]; then
     --set stage[1].min_time=0.005 --set stage[1].kinetic_energy_per_grain_below=2e-10
     --set stage[2].kinetic_energy_per_grain_below=2e-10 --set oedometer.max_speed=0.01"
   granule_sets="$gsave --set particles[1].granule.primaries=500 --set particles[1].granule.porosity=0.45"
+  oedo_step=200000     # inside the seat (steps 191,400 to 230,450)
+  granule_step=20000   # inside the compression
 else
   oedo_sets=""
   granule_sets="$gsave"
+  oedo_step=1000000    # inside the seat (steps 650,000 to 1,595,100)
+  granule_step=30000   # inside the compression (from step 2,612)
 fi
-check_case "$oedo" sample1 "$oedo_sets" particles_final.csv series.csv oedometer.csv oedometer_steps.csv tracked.csv
-check_case "$granule" granule "$granule_sets" particles_final.csv series.csv crush.csv
+check_case "$oedo" sample1 "$oedo_sets" "$oedo_step" particles_final.csv series.csv oedometer.csv oedometer_steps.csv tracked.csv
+check_case "$granule" granule "$granule_sets" "$granule_step" particles_final.csv series.csv crush.csv
 # the cases must still reach what they test
 grep -q "target_pressure" "$work/sample1/events.csv" || { say "FAIL Sample 1 never reached its target pressure"; fail=1; }
 grep -q "crush_stop.*below the peak" "$work/granule/events.csv" ||

@@ -1,10 +1,7 @@
 // The runner on several MPI ranks (docs/parallel.md): every rank runs the same stages on its share
 // of the grains; what the runner reads of them comes from the replica of all ranks' grains, and
 // decisions that one rank takes by its clock or a signal are agreed by all.
-#include <fmt/format.h>
-
 #include "granum/app/runner.hpp"
-#include "granum/core/error.hpp"
 #include "granum/parallel/comm.hpp"
 
 namespace granum::app {

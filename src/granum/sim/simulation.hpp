@@ -137,13 +137,19 @@ class Simulation {
   std::int64_t revision() const { return revision_; }
   std::int64_t step_count() const { return step_; }
   real_t dt() const { return cfg_.dt; }
-  void set_dt(real_t dt) { cfg_.dt = dt; }
+  void set_dt(real_t dt) {
+    cfg_.dt = dt;
+    ++revision_;
+  }
   void set_time(real_t t, std::int64_t step) {
     time_ = t;
     step_ = step;
   }
   real_t skin() const { return skin_; }
-  void set_gravity(const Vec3& g) { cfg_.gravity = g; }
+  void set_gravity(const Vec3& g) {
+    cfg_.gravity = g;
+    ++revision_;  // a replica holds the configuration
+  }
 
   // Pair parameters of two materials as the contact law uses them (gamma set).
   const state::PairParams& pair(int ma, int mb) const {
