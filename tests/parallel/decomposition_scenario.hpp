@@ -35,12 +35,17 @@ struct DecompositionCase {
   int steps = 18;
   double r_min = 0.5e-3, r_max = 1e-3, skin = 0.2e-3;  // [m]
   bool far_ghosts = false;                             // on 4 ranks, some ghosts must come from two ranks away
+  bool two_images = false;  // on 2 ranks, some ghosts must be within reach through two of their images
 };
 
 // The cases both tests run: a wall-bounded box, periodic along the cut axis, periodic in x, y and
-// z, and slabs thinner than the halo (7 mm on 4 ranks: slabs of about 1.75 mm under a 2.2 mm halo).
+// z, slabs thinner than the halo (7 mm on 4 ranks: slabs of about 1.75 mm under a 2.2 mm halo), and
+// a period shorter than a slab and two halos (7 x 5 x 5 mm, periodic everywhere: on 2 ranks a
+// slab of 3.5 mm sees a grain of the other through both of its images, on 3 and 4 ranks a rank's
+// own grains come within reach across the seam; the axes not cut are as short, 5 mm against a
+// 4.4 mm interaction range twice over).
 inline std::vector<DecompositionCase> decomposition_cases() {
-  std::vector<DecompositionCase> cases(4);
+  std::vector<DecompositionCase> cases(5);
   cases[0].name = "wall-bounded box";
   cases[1].name = "periodic x";
   cases[1].periodic[0] = true;
@@ -51,6 +56,12 @@ inline std::vector<DecompositionCase> decomposition_cases() {
   cases[3].box = {7e-3, 6e-3, 6e-3};
   cases[3].grains = 300;
   cases[3].far_ghosts = true;
+  cases[4].name = "short period";
+  cases[4].box = {7e-3, 5e-3, 5e-3};
+  cases[4].periodic[0] = cases[4].periodic[1] = cases[4].periodic[2] = true;
+  cases[4].grains = 150;
+  cases[4].far_ghosts = true;
+  cases[4].two_images = true;
   return cases;
 }
 
@@ -103,8 +114,9 @@ inline std::vector<std::string> run_decomposition(parallel::Comm& comm, const De
   parallel::Slabs slabs;
   slabs.cut.assign(static_cast<std::size_t>(comm.size()) + 1, 0.0);
   slabs.cut.front() = -1e300;
-  slabs.cut.back() = 1e300;                               // everything on the last rank until the first balance
-  std::int64_t moved = 0, ghosts = 0, seam = 0, far = 0;  // that the scenario exercises what it checks
+  slabs.cut.back() = 1e300;  // everything on the last rank until the first balance
+  // that the scenario exercises what it checks
+  std::int64_t moved = 0, ghosts = 0, seam = 0, far = 0, twice = 0, images = 0;
   for (int step = 0; step < c.steps; ++step) {
     for (std::size_t k = 0; k < n; ++k) move(x[k], k, step);
     for (std::size_t k = 0; k < p.n_owned(); ++k) move(p.x[k], static_cast<std::size_t>(p.id[k]), step);
@@ -150,9 +162,19 @@ inline std::vector<std::string> run_decomposition(parallel::Comm& comm, const De
       check(p.x[g].x == x[id].x && p.x[g].y == x[id].y && p.x[g].z == x[id].z && p.radius[g] == r[id],
             at + "ghost " + std::to_string(id) + " differs from its owner");
     }
-    check(halo.shift.size() == p.n_ghosts(), at + "one image shift per ghost");
     ghosts += static_cast<std::int64_t>(p.n_ghosts());
-    for (auto sh : halo.shift) seam += sh != 0;
+    {
+      // ghosts within reach through an image across the seam, and through two images
+      const auto me = static_cast<std::size_t>(comm.rank());
+      const double lo = slabs.cut[me], hi = slabs.cut[me + 1];
+      auto near = [&](double cc) { return cc >= lo - width && cc < hi + width; };
+      for (std::size_t g = p.n_owned(); g < p.size() && slabs.periodic; ++g) {
+        const double cg = p.x[g][slabs.axis];
+        const int through = near(cg) + near(cg - slabs.period) + near(cg + slabs.period);
+        seam += !near(cg);
+        twice += through >= 2;
+      }
+    }
     for (int r = 0; r < comm.size(); ++r)
       if (r < comm.rank() - 1 || r > comm.rank() + 1)
         far += static_cast<std::int64_t>(halo.from[static_cast<std::size_t>(r) + 1] -
@@ -187,10 +209,12 @@ inline std::vector<std::string> run_decomposition(parallel::Comm& comm, const De
 
     // The cell list over owned and ghost grains finds the same pairs, each under its lower id.
     {
-      neighbor::GhostImages img{slabs.axis, slabs.periodic ? slabs.period : 0.0, halo.shift.data()};
+      const auto me = static_cast<std::size_t>(comm.rank());
+      const neighbor::RankSlab slab{slabs.axis, slabs.cut[me], slabs.cut[me + 1]};
       neighbor::CellList cells;
       neighbor::PairList list;
-      cells.build(p, d, c.skin, list, comm.size() > 1 ? &img : nullptr);  // one rank: the cells wrap
+      cells.build(p, d, c.skin, list, &slab);
+      images += static_cast<std::int64_t>(cells.images());
       std::vector<std::pair<ident_t, ident_t>> found;
       for (std::size_t k = 0; k < list.size(); ++k) {
         const auto i = static_cast<std::size_t>(list.i[k]), j = static_cast<std::size_t>(list.j[k]);
@@ -224,6 +248,10 @@ inline std::vector<std::string> run_decomposition(parallel::Comm& comm, const De
   ghosts = comm.sum(ghosts);
   seam = comm.sum(seam);
   far = comm.sum(far);
+  twice = comm.sum(twice);
+  images = comm.sum(images);
+  check(!(d.any_periodic()) || images > 0, "no periodic image was binned by the neighbour search");
+  check(!c.two_images || comm.size() != 2 || twice > 0, "no ghost was within reach through two images");
   if (comm.size() > 1) {
     check(moved > 0 && ghosts > 0, "no grain migrated or no ghost was made: the scenario tests nothing");
     check(!slabs.periodic || seam > 0, "no ghost crossed the periodic seam");

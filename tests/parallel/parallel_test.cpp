@@ -30,22 +30,9 @@ TEST(Decomposition, PeriodicEverywhere) { on_ranks(granum::test::decomposition_c
 
 TEST(Decomposition, SlabsThinnerThanTheHalo) { on_ranks(granum::test::decomposition_cases()[3]); }
 
-TEST(Decomposition, APeriodicAxisTooShortForItsSlabsIsRefused) {
-  // 2 ranks on a period of 7 mm with a 2.2 mm halo: rank 0 would need two images of one grain
-  DecompositionCase c;
-  c.name = "short period";
-  c.box = {7e-3, 5e-3, 5e-3};
-  c.periodic[0] = true;
-  c.grains = 150;
-  c.steps = 1;
-  try {
-    granum::parallel::LocalComm::run(2,
-                                     [&](granum::parallel::Comm& comm) { granum::test::run_decomposition(comm, c); });
-    FAIL() << "no error";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("too short for 2 slabs"), std::string::npos) << e.what();
-  }
-}
+// Once refused ("too short for 2 slabs"): a rank needed two images of one grain, or its own grains
+// across the seam. The images are now made by the neighbour search, on one rank as on several.
+TEST(Decomposition, APeriodShorterThanASlabAndTwoHalos) { on_ranks(granum::test::decomposition_cases()[4]); }
 
 TEST(Decomposition, ExactReductionsInRankOrder) {
   granum::parallel::LocalComm::run(3, [](granum::parallel::Comm& comm) {

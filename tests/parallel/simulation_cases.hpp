@@ -244,6 +244,27 @@ inline std::unique_ptr<sim::Simulation> periodic_gas() {
   return s;
 }
 
+// 40 grains of 0.5 to 0.7 mm in a box periodic along x, y and z of 6 x 4 x 4 mm, a period only a
+// little longer than twice the interaction range (2 R_max + skin): on one rank most grains pair
+// through their own images; on 2 ranks a slab of 3 mm sees the other's grains through both of
+// their images, on 3 and 4 the slabs are thinner than the halo and a rank's own grains come within
+// reach across the seam (cases the halo once refused).
+inline std::unique_ptr<sim::Simulation> short_periodic_gas() {
+  state::MaterialTable mt;
+  mt.add(test::material(1e7, 0.3, 2500, 0.3, 0.4, 0.02));
+  sim::SimulationConfig cfg;
+  cfg.law = contact::ContactLawConfig::preset("linear");
+  cfg.dt = 1e-5;
+  cfg.gravity = {};
+  cfg.parallel_min = 0;
+  cfg.domain.lo = {0, 0, 0};
+  cfg.domain.hi = {0.006, 0.004, 0.004};
+  cfg.domain.periodic[0] = cfg.domain.periodic[1] = cfg.domain.periodic[2] = true;
+  auto s = std::make_unique<sim::Simulation>(mt, cfg);
+  scatter(*s, 40, {0, 0, 0}, {0.006, 0.004, 0.004}, 0.5e-3, 0.7e-3, 2.0, 17);
+  return s;
+}
+
 // A bonded bar of 12 x 3 x 3 touching grains (1 mm), spun and stretched so that bonds break, in
 // free space, cut along its length: bonds span the cuts, break on the ranks of both grains, and
 // their grains fly apart across them.
@@ -333,7 +354,8 @@ inline const std::vector<SimulationCase>& simulation_cases() {
   static const std::vector<SimulationCase> v{{"pour", &pour, 4000, &pour_act},
                                              {"periodic gas", &periodic_gas, 3000, nullptr},
                                              {"bonded bar", &bonded_bar, 3000, &bar_act},
-                                             {"bar bonded while it runs", &unbonded_bar, 3000, &bar_bond_act, false}};
+                                             {"bar bonded while it runs", &unbonded_bar, 3000, &bar_bond_act, false},
+                                             {"short periodic gas", &short_periodic_gas, 3000, nullptr}};
   return v;
 }
 

@@ -99,6 +99,13 @@ TEST(DecomposedSimulation, ACollidingPeriodicGasIsTheSerialRunOnOneToFourRanks) 
   EXPECT_GT(sampled, 100) << "too few collisions to test anything";
 }
 
+TEST(DecomposedSimulation, AGasInAShortPeriodicBoxIsTheSerialRunOnOneToFourRanks) {
+  const Outcome ref = check_on_ranks(test::simulation_cases()[4]);
+  std::int64_t sampled = 0;
+  for (const auto& st : ref.series) sampled += st.contacts;
+  EXPECT_GT(sampled, 10) << "too few collisions to test anything";
+}
+
 TEST(DecomposedSimulation, ABondedBarThatBreaksIsTheSerialRunOnOneToFourRanks) {
   const Outcome ref = check_on_ranks(test::simulation_cases()[2]);
   std::printf("bonded bar: %lld intact, %lld broken in tension, %lld in shear, %lld removed\n",

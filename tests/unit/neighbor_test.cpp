@@ -88,3 +88,59 @@ TEST(CellList, HugeCoordinatesMatchBruteForce) {
     EXPECT_GE(ref.size(), 2u);
   }
 }
+
+// Periodic boxes only a little longer than twice the interaction range (2 R_max + skin = 2.2 mm):
+// 4.5 to 8 mm, periodic along one, two or three axes, where a grain pairs through its own images
+// and, along the shortest, two of a pair's images lie within two cell edges: each pair is still
+// listed once, through its minimum image.
+TEST(CellList, ShortPeriodicBoxesMatchBruteForce) {
+  int round = 0;
+  for (const real_t L : {4.5e-3, 5.3e-3, 6.1e-3, 8e-3})
+    for (int axes = 1; axes <= 3; ++axes) {
+      Domain d;
+      d.lo = {0, 0, 0};
+      d.hi = {L, L * 1.1, L * 1.2};
+      for (int a = 0; a < axes; ++a) d.periodic[a] = true;
+      state::ParticleStore p;
+      const int n = static_cast<int>(60 * (L / 4.5e-3) * (L / 4.5e-3) * (L / 4.5e-3));
+      for (int k = 0; k < n; ++k) {
+        const auto u = static_cast<std::uint64_t>(k + 1000 * round);
+        const real_t r = 0.5e-3 + 0.5e-3 * uniform01(3, 0, u);
+        p.add(
+            {-1, r, 0, {d.hi.x * uniform01(3, 1, u), d.hi.y * uniform01(3, 2, u), d.hi.z * uniform01(3, 3, u)}, {}, {}},
+            1000);
+      }
+      const real_t skin = 0.2e-3;
+      const auto ref = neighbor::brute_force_pairs(p, d, skin);
+      EXPECT_EQ(cell_pairs(p, d, skin), ref) << "L = " << L << ", " << axes << " periodic axes";
+      EXPECT_GT(ref.size(), static_cast<std::size_t>(n)) << "too few pairs to test anything";
+      ++round;
+    }
+}
+
+// The images of one grain at a corner of a box periodic along x, y and z: 7 (3 faces, 3 edges, the
+// opposite corner); in the middle of a face, 1; deep inside, none. Its pairs with a grain at each
+// other corner are found through them.
+TEST(CellList, AGrainAtACornerHasSevenImages) {
+  Domain d;
+  d.lo = {0, 0, 0};
+  d.hi = {0.01, 0.01, 0.01};
+  d.periodic[0] = d.periodic[1] = d.periodic[2] = true;
+  auto images = [&](const std::vector<Vec3>& xs) {
+    state::ParticleStore p;
+    for (const Vec3& x : xs) p.add({-1, 0.5e-3, 0, x, {}, {}}, 1000);
+    neighbor::CellList cl;
+    neighbor::PairList pl;
+    cl.build(p, d, 0.1e-3, pl);
+    return std::pair{cl.images(), pl.size()};
+  };
+  EXPECT_EQ(images({{0.0002, 0.0002, 0.0002}}).first, 7u);
+  EXPECT_EQ(images({{0.0002, 0.005, 0.005}}).first, 1u);
+  EXPECT_EQ(images({{0.005, 0.005, 0.005}}).first, 0u);
+  std::vector<Vec3> corners;
+  for (int k = 0; k < 8; ++k)
+    corners.push_back({k & 1 ? 0.0097 : 0.0003, k & 2 ? 0.0097 : 0.0003, k & 4 ? 0.0097 : 0.0003});
+  const auto [n_images, pairs] = images(corners);
+  EXPECT_EQ(n_images, 8u * 7u);
+  EXPECT_EQ(pairs, 28u) << "the 8 corner grains are all within 2 R + skin of each other through the seams";
+}

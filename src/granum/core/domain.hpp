@@ -28,6 +28,22 @@ struct Domain {
     return d;
   }
 
+  // The image of j that separation() pairs with i, as a code of its periods: code = sum over axes
+  // of (s_a + 1) 3^a, with x_j + s_a L_a that image (13: j itself). The same comparisons as
+  // separation(), so that a neighbour search over images agrees with it to the bit.
+  int image_code(const Vec3& xi, const Vec3& xj) const {
+    int code = 13, place = 1;
+    for (int a = 0; a < 3; ++a, place *= 3) {
+      if (!periodic[a]) continue;
+      const real_t L = hi[a] - lo[a], d = xj[a] - xi[a];
+      if (d > 0.5 * L)
+        code -= place;
+      else if (d < -0.5 * L)
+        code += place;
+    }
+    return code;
+  }
+
   // Maps a position back into [lo, hi) along periodic axes; done every step for every grain so
   // that positions never depend on when the neighbour list was rebuilt.
   void wrap(Vec3& x) const {

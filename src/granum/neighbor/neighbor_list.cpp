@@ -10,84 +10,149 @@ namespace granum::neighbor {
 
 namespace {
 constexpr int kMaxAxisCells = 1 << 20;  // caps one axis; the total is capped near 2 N below
+
+int shift_of(int code, int a) {  // the period s_a of an image code (Domain::image_code)
+  for (int k = 0; k < a; ++k) code /= 3;
+  return code % 3 - 1;
+}
 }  // namespace
 
-Vec3 CellList::binned_at(const state::ParticleStore& p, std::size_t k) const {
-  Vec3 x = p.x[k];
-  if (ghosts_ && k >= p.n_owned()) x[ghosts_->axis] += ghosts_->shift[k - p.n_owned()] * ghosts_->period;
+Vec3 CellList::binned_at(const state::ParticleStore& p, const Domain& d, std::size_t e) const {
+  const std::size_t n = image_start_.size() - 1;
+  if (e < n) return p.x[e];
+  Vec3 x = p.x[static_cast<std::size_t>(image_slot_[e - n])];
+  const int code = entry_code_[e];
+  for (int a = 0; a < 3; ++a)
+    if (const int s = shift_of(code, a); s != 0) x[a] += s * d.length(a);
   return x;
 }
 
-void CellList::bin(const state::ParticleStore& p, const Domain& d_in, real_t skin, std::size_t n) {
-  Domain d = d_in;  // the axes the cells wrap: not the one the ghosts stand for
-  if (ghosts_) d.periodic[ghosts_->axis] = false;
-  real_t r_max = 0;
-  Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-  for (std::size_t k = 0; k < n; ++k) {
-    r_max = std::max(r_max, p.radius[k]);
-    const Vec3 xk = binned_at(p, k);
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = std::min(lo[a], xk[a]);
-      hi[a] = std::max(hi[a], xk[a]);
+void CellList::make_images(const state::ParticleStore& p, const Domain& d, std::size_t n, real_t reach,
+                           const RankSlab* slab) {
+  entry_code_.assign(n, kHome);
+  image_slot_.clear();
+  image_start_.assign(n + 1, 0);
+  images_ = 0;
+  if (!d.any_periodic()) return;
+  real_t rlo[3], rhi[3];
+  for (int a = 0; a < 3; ++a) {
+    rlo[a] = d.lo[a];
+    rhi[a] = d.hi[a];
+    if (slab && a == slab->axis) {
+      rlo[a] = slab->lo;
+      rhi[a] = slab->hi;
     }
   }
+  for (std::size_t k = 0; k < n; ++k) {
+    // per axis, the periods that bring the grain within reach of the region (an owned grain is in it)
+    int shifts[3][3], m[3];
+    for (int a = 0; a < 3; ++a) {
+      m[a] = 0;
+      if (!d.periodic[a]) {
+        shifts[a][m[a]++] = 0;
+        continue;
+      }
+      for (int s = -1; s <= 1; ++s) {
+        const real_t c = s == 0 ? p.x[k][a] : p.x[k][a] + s * d.length(a);
+        if ((s == 0 && k < p.n_owned()) || (c >= rlo[a] - reach && c < rhi[a] + reach)) shifts[a][m[a]++] = s;
+      }
+    }
+    bool home = false;
+    for (int c = 0; c < m[2]; ++c)
+      for (int b = 0; b < m[1]; ++b)
+        for (int a = 0; a < m[0]; ++a) {
+          const int code = (shifts[0][a] + 1) + 3 * (shifts[1][b] + 1) + 9 * (shifts[2][c] + 1);
+          if (code == kHome) {
+            home = true;
+          } else {
+            image_slot_.push_back(static_cast<index_t>(k));
+            entry_code_.push_back(static_cast<std::uint8_t>(code));
+          }
+        }
+    if (!home) entry_code_[k] = kAbsent;
+    image_start_[k + 1] = static_cast<std::int32_t>(image_slot_.size());
+  }
+  images_ = image_slot_.size();
+}
+
+void CellList::bin(const state::ParticleStore& p, const Domain& d, real_t skin, std::size_t n, bool images,
+                   const RankSlab* slab) {
+  real_t r_max = 0;
+  for (std::size_t k = 0; k < n; ++k) r_max = std::max(r_max, p.radius[k]);
   real_t edge = 2 * r_max + skin;
   if (!(edge > 0)) edge = 1;
-  // Cap the cell count near 2 N (a dilute cloud would otherwise ask for a huge grid).
-  const double max_cells = 2.0 * static_cast<double>(n) + 64.0;
+  for (int a = 0; a < 3; ++a)
+    if (d.periodic[a] && d.length(a) < 2 * edge)
+      throw std::runtime_error("periodic box length " + std::to_string(d.length(a)) + " m along axis " +
+                               std::to_string(a) + " is shorter than twice the interaction range " +
+                               std::to_string(edge) + " m (2 R_max + skin)");
+  // images within the interaction range of the region, with a margin for the rounding of x + s L
+  if (images)
+    make_images(p, d, n, edge * (1 + 1e-9), slab);
+  else
+    make_images(p, Domain{}, n, 0, nullptr);
+  const std::size_t entries = entry_code_.size();
+  std::size_t binned = 0;
+  Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  for (std::size_t e = 0; e < entries; ++e) {
+    if (entry_code_[e] == kAbsent) continue;
+    ++binned;
+    const Vec3 xe = binned_at(p, d, e);
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], xe[a]);
+      hi[a] = std::max(hi[a], xe[a]);
+    }
+  }
+  // Cap the cell count near 2 entries (a dilute cloud would otherwise ask for a huge grid).
+  const double max_cells = 2.0 * static_cast<double>(binned) + 64.0;
   for (;;) {
     double total = 1;
     for (int a = 0; a < 3; ++a) {
-      periodic_[a] = d.periodic[a];
-      if (d.periodic[a]) {
-        const real_t L = d.length(a);
-        if (L < 2 * edge)
-          throw std::runtime_error("periodic box length " + std::to_string(L) + " m along axis " + std::to_string(a) +
-                                   " is shorter than twice the interaction range " + std::to_string(edge) +
-                                   " m (2 R_max + skin)");
-        nc_[a] = std::max(1, static_cast<int>(std::floor(L / edge)));
-        edge_[a] = L / nc_[a];
-        origin_[a] = d.lo[a];
-      } else {
-        // in double, capped before the cast: a grain at 1e300 m (or an extent that overflows to
-        // inf) must not overflow the int cell count
-        const double ext = n ? static_cast<double>(hi[a]) - static_cast<double>(lo[a]) : 0;
-        const double cells = std::floor(ext / edge) + 1;
-        nc_[a] = cells >= 1 && cells < max_cells ? static_cast<int>(cells) : (cells >= 1 ? kMaxAxisCells : 1);
-        edge_[a] = edge;
-        origin_[a] = n ? lo[a] : 0;
-      }
+      // in double, capped before the cast: a grain at 1e300 m (or an extent that overflows to inf)
+      // must not overflow the int cell count
+      const double ext = binned ? static_cast<double>(hi[a]) - static_cast<double>(lo[a]) : 0;
+      const double cells = std::floor(ext / edge) + 1;
+      nc_[a] = cells >= 1 && cells < max_cells ? static_cast<int>(cells) : (cells >= 1 ? kMaxAxisCells : 1);
+      edge_[a] = edge;
+      origin_[a] = binned ? lo[a] : 0;
       total *= nc_[a];
     }
     if (total <= max_cells) break;
     edge *= 1.26;
-    for (int a = 0; a < 3; ++a)
-      if (d.periodic[a] && d.length(a) < 2 * edge) edge = d.length(a) / 2;  // keep periodic valid
     if (!(edge < 1e300)) {
-      // extents beyond any edge (e.g. grains at +-1e308 m): one cell along those axes, which
+      // extents beyond any edge (e.g. grains at +-1e308 m): one cell along every axis, which
       // cell_of() maps every grain into; still correct, only slower
-      for (int a = 0; a < 3; ++a)
-        if (!d.periodic[a]) {
-          nc_[a] = 1;
-          edge_[a] = std::numeric_limits<real_t>::infinity();
-        }
+      for (int a = 0; a < 3; ++a) {
+        nc_[a] = 1;
+        edge_[a] = std::numeric_limits<real_t>::infinity();
+      }
       break;
     }
   }
   const int ncell = nc_[0] * nc_[1] * nc_[2];
   cell_start_.assign(static_cast<std::size_t>(ncell) + 1, 0);
-  cell_of_particle_.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const int c = cell_of(binned_at(p, k));
-    cell_of_particle_[k] = c;
+  cell_of_particle_.resize(entries);
+  for (std::size_t e = 0; e < entries; ++e) {
+    if (entry_code_[e] == kAbsent) {
+      cell_of_particle_[e] = -1;
+      continue;
+    }
+    const int c = cell_of(binned_at(p, d, e));
+    cell_of_particle_[e] = c;
     ++cell_start_[static_cast<std::size_t>(c) + 1];
   }
   for (int c = 0; c < ncell; ++c)
     cell_start_[static_cast<std::size_t>(c) + 1] += cell_start_[static_cast<std::size_t>(c)];
-  cell_items_.resize(n);
+  // in cell order, each entry's slot and image code (the search reads them side by side)
+  cell_items_.resize(binned);
+  cell_codes_.resize(binned);
   std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t k = 0; k < n; ++k)
-    cell_items_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of_particle_[k])]++)] = static_cast<int>(k);
+  for (std::size_t e = 0; e < entries; ++e)
+    if (cell_of_particle_[e] >= 0) {
+      const auto at = static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of_particle_[e])]++);
+      cell_items_[at] = static_cast<int>(e < n ? e : static_cast<std::size_t>(image_slot_[e - n]));
+      cell_codes_[at] = entry_code_[e];
+    }
 }
 
 int CellList::cell_of(const Vec3& x) const {
@@ -95,46 +160,25 @@ int CellList::cell_of(const Vec3& x) const {
   for (int a = 0; a < 3; ++a) {
     // clamp in double before the cast (a far or non-finite coordinate must not overflow the int)
     const double f = std::floor((x[a] - origin_[a]) / edge_[a]);
-    int k;
-    if (periodic_[a]) {
-      const double m = std::isfinite(f) ? std::fmod(f, nc_[a]) : 0;
-      k = static_cast<int>(m < 0 ? m + nc_[a] : m);
-    } else {
-      k = f >= nc_[a] - 1 ? nc_[a] - 1 : (f > 0 ? static_cast<int>(f) : 0);
-    }
-    c[a] = k;
+    c[a] = f >= nc_[a] - 1 ? nc_[a] - 1 : (f > 0 ? static_cast<int>(f) : 0);
   }
   return (c[2] * nc_[1] + c[1]) * nc_[0] + c[0];
 }
 
 std::vector<index_t> CellList::cell_order(const state::ParticleStore& p, const Domain& d, real_t skin) {
-  ghosts_ = nullptr;
-  bin(p, d, skin, p.n_owned());
+  bin(p, d, skin, p.n_owned(), false, nullptr);
   std::vector<index_t> order(cell_items_.begin(), cell_items_.end());  // by cell, then by slot
+  std::vector<std::uint8_t>().swap(cell_codes_);
   return order;
 }
 
-void CellList::build(const state::ParticleStore& p, const Domain& d, real_t skin, PairList& out,
-                     const GhostImages* ghosts) {
-  ghosts_ = ghosts;
-  const std::size_t n = ghosts ? p.size() : p.n_owned(), n_owned = p.n_owned();
-  bin(p, d, skin, n);
-  // Unique neighbour offsets per axis (fewer than 3 cells along a periodic axis would otherwise
-  // visit a cell twice).
-  auto offsets = [&](int a, int c, int* list) {
-    int m = 0;
-    for (int dc = -1; dc <= 1; ++dc) {
-      int k = c + dc;
-      if (periodic_[a])
-        k = (k + nc_[a]) % nc_[a];
-      else if (k < 0 || k >= nc_[a])
-        continue;
-      bool seen = false;
-      for (int t = 0; t < m; ++t) seen |= list[t] == k;
-      if (!seen) list[m++] = k;
-    }
-    return m;
-  };
+void CellList::build(const state::ParticleStore& p, const Domain& d, real_t skin, PairList& out, const RankSlab* slab) {
+  const std::size_t n = slab ? p.size() : p.n_owned(), n_owned = p.n_owned();
+  bin(p, d, skin, n, true, slab);
+  // Entries in neighbouring cells are less than two cell edges apart; along a period longer than
+  // twice that, the image that brought them there is the minimum image (no test needed).
+  bool check_image = false;
+  for (int a = 0; a < 3; ++a) check_image |= d.periodic[a] && !(d.length(a) > 4 * edge_[a]);
   count_.assign(n, 0);
   // Two passes (count, then fill at a prefix-sum offset) keep the list independent of the thread
   // count without per-thread buffers.
@@ -150,34 +194,46 @@ void CellList::build(const state::ParticleStore& p, const Domain& d, real_t skin
         const Vec3 xi = p.x[ii];
         const real_t ri = p.radius[ii];
         const ident_t idi = p.id[ii];
-        const int c = cell_of_particle_[ii];
-        const int cx = c % nc_[0], cy = (c / nc_[0]) % nc_[1], cz = c / (nc_[0] * nc_[1]);
-        int ox[3], oy[3], oz[3];
-        const int mx = offsets(0, cx, ox), my = offsets(1, cy, oy), mz = offsets(2, cz, oz);
+        const bool ghost = ii >= n_owned;
         int cnt = 0;
         std::int64_t at = pass ? offset_[ii] : 0;
-        for (int az = 0; az < mz; ++az)
-          for (int ay = 0; ay < my; ++ay)
-            for (int ax = 0; ax < mx; ++ax) {
-              const int cc = (oz[az] * nc_[1] + oy[ay]) * nc_[0] + ox[ax];
-              for (int s = cell_start_[static_cast<std::size_t>(cc)]; s < cell_start_[static_cast<std::size_t>(cc) + 1];
-                   ++s) {
-                const int jj = cell_items_[static_cast<std::size_t>(s)];
-                if (p.id[static_cast<std::size_t>(jj)] <= idi) continue;
-                if (ii >= n_owned && static_cast<std::size_t>(jj) >= n_owned) continue;  // two ghosts
-                const Vec3 dx = d.separation(xi, p.x[static_cast<std::size_t>(jj)]);
-                const real_t cut = ri + p.radius[static_cast<std::size_t>(jj)] + skin;
-                if (norm2(dx) < cut * cut) {
-                  if (pass) {
-                    out.i[static_cast<std::size_t>(at)] = static_cast<index_t>(ii);
-                    out.j[static_cast<std::size_t>(at)] = jj;
-                    ++at;
-                  } else {
-                    ++cnt;
+        // An owned grain pairs from where it is, with any entry; a ghost (of another rank) from
+        // any of its entries, with owned grains where they are.
+        const std::size_t own_images = ghost ? static_cast<std::size_t>(image_start_[ii + 1] - image_start_[ii]) : 0;
+        for (std::size_t t = 0; t <= own_images; ++t) {
+          const std::size_t ei = t == 0 ? ii : n + static_cast<std::size_t>(image_start_[ii]) + t - 1;
+          if (entry_code_[ei] == kAbsent) continue;
+          const int c = cell_of_particle_[ei];
+          const int cx = c % nc_[0], cy = (c / nc_[0]) % nc_[1], cz = c / (nc_[0] * nc_[1]);
+          for (int az = std::max(cz - 1, 0); az <= std::min(cz + 1, nc_[2] - 1); ++az)
+            for (int ay = std::max(cy - 1, 0); ay <= std::min(cy + 1, nc_[1] - 1); ++ay)
+              for (int ax = std::max(cx - 1, 0); ax <= std::min(cx + 1, nc_[0] - 1); ++ax) {
+                const int cc = (az * nc_[1] + ay) * nc_[0] + ax;
+                for (int s = cell_start_[static_cast<std::size_t>(cc)];
+                     s < cell_start_[static_cast<std::size_t>(cc) + 1]; ++s) {
+                  const auto jj = static_cast<std::size_t>(cell_items_[static_cast<std::size_t>(s)]);
+                  if (p.id[jj] <= idi) continue;
+                  int rel = cell_codes_[static_cast<std::size_t>(s)];  // the image of jj seen from ii
+                  if (ghost) {
+                    if (jj >= n_owned || rel != kHome) continue;  // two ghosts, or an owned grain's image
+                    rel = 26 - entry_code_[ei];
+                  }
+                  // the one image the separation pairs: no pair twice, whatever the box length
+                  if (check_image && d.image_code(xi, p.x[jj]) != rel) continue;
+                  const Vec3 dx = d.separation(xi, p.x[jj]);
+                  const real_t cut = ri + p.radius[jj] + skin;
+                  if (norm2(dx) < cut * cut) {
+                    if (pass) {
+                      out.i[static_cast<std::size_t>(at)] = static_cast<index_t>(ii);
+                      out.j[static_cast<std::size_t>(at)] = static_cast<index_t>(jj);
+                      ++at;
+                    } else {
+                      ++cnt;
+                    }
                   }
                 }
               }
-            }
+        }
         if (!pass) {
           count_[ii] = cnt;
         } else {
@@ -193,14 +249,17 @@ void CellList::build(const state::ParticleStore& p, const Domain& d, real_t skin
     else
       grains(0, 0, n);
   }
-  // Scratch of this build only, the cells included: freed, so that it does not sit beside the
-  // contact rows (about 26 bytes a grain; the next build allocates it again).
+  // Scratch of this build only, the cells and images included: freed, so that it does not sit
+  // beside the contact rows (about 26 bytes a grain; the next build allocates it again).
   std::vector<int>().swap(count_);
   std::vector<std::int64_t>().swap(offset_);
   std::vector<int>().swap(cell_of_particle_);
   std::vector<int>().swap(cell_items_);
+  std::vector<std::uint8_t>().swap(cell_codes_);
   std::vector<int>().swap(cell_start_);
-  ghosts_ = nullptr;
+  std::vector<std::uint8_t>().swap(entry_code_);
+  std::vector<index_t>().swap(image_slot_);
+  std::vector<std::int32_t>().swap(image_start_);
 }
 
 std::vector<std::pair<ident_t, ident_t>> brute_force_pairs(const state::ParticleStore& p, const Domain& d,

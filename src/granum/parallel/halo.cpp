@@ -46,7 +46,7 @@ Halo build_halo(state::ParticleStore& p, const Slabs& s, double width, Comm& com
   if (ranks == 1) return h;
   std::vector<Bytes> out(static_cast<std::size_t>(ranks));
   const double lo = s.cut.front(), hi = s.cut.back();
-  std::vector<std::pair<int, int>> to;  // (rank, image) of one grain
+  std::vector<int> to;  // the ranks that need one grain
   for (std::size_t k = 0; k < p.n_owned(); ++k) {
     const double c = p.x[k][s.axis];
     to.clear();
@@ -55,34 +55,19 @@ Halo build_halo(state::ParticleStore& p, const Slabs& s, double width, Comm& com
       if (s.periodic && (ci + width < lo || ci - width >= hi)) continue;
       // the ranks whose slab widened by `width` holds the image: owner(ci - w) to owner(ci + w)
       const int r0 = s.owner(std::max(ci - width, lo)), r1 = s.owner(ci + width);
-      for (int r = r0; r <= r1; ++r) {
-        if (r == me && img == 0) continue;
-        auto too_short = [&](const char* why) {
-          return std::runtime_error("the periodic length " + std::to_string(s.period) + " m along axis " +
-                                    std::to_string(s.axis) + " is too short for " + std::to_string(ranks) +
-                                    " slabs and a halo of " + std::to_string(width) + " m: a rank would " + why +
-                                    "; use fewer ranks");
-        };
-        for (const auto& [rr, ii] : to)
-          if (rr == r) throw too_short("need two images of one grain");
-        if (r == me) throw too_short("see its own grains across the seam");
-        to.emplace_back(r, img);
-      }
+      for (int r = r0; r <= r1; ++r)
+        if (r != me && std::find(to.begin(), to.end(), r) == to.end()) to.push_back(r);
     }
-    for (const auto& [r, img] : to) {
-      Writer w(out[static_cast<std::size_t>(r)]);
-      w.put(static_cast<std::int8_t>(img));
-      w.put(p.record(k));
+    std::sort(to.begin(), to.end());
+    for (const int r : to) {
+      Writer(out[static_cast<std::size_t>(r)]).put(p.record(k));
       h.send[static_cast<std::size_t>(r)].push_back(static_cast<index_t>(k));
     }
   }
   const std::vector<Bytes> in = comm.exchange(std::move(out));
   for (int r = 0; r < ranks; ++r) {
     Reader rd(in[static_cast<std::size_t>(r)]);
-    while (!rd.done()) {
-      h.shift.push_back(rd.get<std::int8_t>());
-      p.add_ghost(rd.get<state::GrainRecord>());
-    }
+    while (!rd.done()) p.add_ghost(rd.get<state::GrainRecord>());
     h.from[static_cast<std::size_t>(r) + 1] = p.n_ghosts();
   }
   return h;

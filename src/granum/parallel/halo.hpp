@@ -3,12 +3,12 @@
 // within the halo width of its slab, so that every pair with an owned grain is found and evaluated
 // on that rank (Newton off across ranks: a straddling pair is evaluated on both sides).
 //
-// A ghost carries its owner's wrapped position unchanged; the separation is still formed one way,
-// Domain::separation (the minimum image), so a pair's separation has the same bits on every rank
-// count. Its image shift (the periods that bring it beside the slab) is kept for the cell binning.
-// The halo width is at least the largest interaction distance, 2 R_max + skin (and the longest
-// bond); along a periodic cut axis every slab plus twice the width must fit in the period, so that
-// no rank needs two images of one grain (checked).
+// A ghost carries its owner's wrapped position unchanged, once per rank that needs it, whichever of
+// its periodic images (along a periodic cut axis) come within the halo width of that rank's slab;
+// the neighbour search bins those images, and a rank's own grains' images too (neighbor_list.hpp).
+// The separation is still formed one way, Domain::separation (the minimum image), so a pair's
+// separation has the same bits on every rank count. The halo width is at least the largest
+// interaction distance, 2 R_max + skin (and the longest bond).
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -28,14 +28,12 @@ struct Halo {
   std::vector<std::vector<index_t>> send;
   // ranks + 1 bounds: the ghosts from rank r are slots n_owned + [from[r], from[r + 1])
   std::vector<std::size_t> from;
-  // per ghost: the periods added along the cut axis that put it beside this rank's slab
-  std::vector<std::int8_t> shift;
   double width = 0;  // [m]
 };
 
-// Drops the ghosts and appends a copy of every grain of another rank that lies within `width`
-// [m] of this rank's slab, through the periodic images along the cut axis. One rank has no
-// ghosts (periodic axes are then wrapped by the neighbour search). Collective.
+// Drops the ghosts and appends a copy of every grain of another rank that lies, itself or a
+// periodic image of it along the cut axis, within `width` [m] of this rank's slab; each once. One
+// rank has no ghosts (its periodic images are made by the neighbour search). Collective.
 Halo build_halo(state::ParticleStore& p, const Slabs& s, double width, Comm& comm);
 
 // The ghosts take their owners' position, velocity, angular velocity and orientation, along the

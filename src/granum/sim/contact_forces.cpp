@@ -117,9 +117,13 @@ void Simulation::rebuild() {
   std::vector<index_t> row_i;
   {
     neighbor::PairList candidates;
-    const neighbor::GhostImages images{dec_.slabs.axis, dec_.slabs.periodic ? dec_.slabs.period : 0,
-                                       halo_.shift.data()};
-    cells_.build(p_, cfg_.domain, skin_, candidates, decomposed() ? &images : nullptr);
+    neighbor::RankSlab slab{dec_.slabs.axis, 0, 0};
+    if (decomposed()) {
+      const auto r = static_cast<std::size_t>(comm_->rank());
+      slab.lo = dec_.slabs.cut[r];
+      slab.hi = dec_.slabs.cut[r + 1];
+    }
+    cells_.build(p_, cfg_.domain, skin_, candidates, decomposed() ? &slab : nullptr);
     row_i = std::move(candidates.i);
     pc_.j = std::move(candidates.j);
   }
