@@ -29,6 +29,7 @@ add_library(granum_app
   restart_guard.cpp
   runner.cpp
   runner_grains.cpp
+  runner_lab.cpp
   runner_ranks.cpp
   continuation.cpp
   commands.cpp

@@ -470,6 +470,38 @@ std::int64_t insert_sources(const CaseConfig& c, sim::Simulation& sim, const std
   return added;
 }
 
+namespace {
+// A periodic axis must be longer than twice the interaction range 2 R_max + skin, else a pair would
+// meet through two of its images (neighbor/neighbor_list.hpp): refused here with the keys, from the
+// grains placed and the pours' largest sizes, rather than at the first step.
+void check_periodic_length(const CaseConfig& c, const sim::Simulation& sim) {
+  if (!c.has_domain || !c.domain.any_periodic()) return;
+  real_t r_max = 0, r_min = std::numeric_limits<real_t>::max();
+  const auto& p = sim.particles();
+  for (std::size_t k = 0; k < p.n_owned(); ++k) {
+    r_max = std::max(r_max, p.radius[k]);
+    r_min = std::min(r_min, p.radius[k]);
+  }
+  for (const auto& s : c.sources)
+    if (s.pour) {
+      const auto d = make_distribution(s.dist);
+      r_max = std::max(r_max, d.d_max() / 2);
+      r_min = std::min(r_min, d.d_min() / 2);
+    }
+  if (!(r_max > 0)) return;
+  const real_t skin = c.simulation.skin > 0 ? c.simulation.skin : 0.2 * r_min;  // as Simulation::prepare
+  const real_t range = 2 * r_max + skin;
+  for (int a = 0; a < 3; ++a)
+    if (c.domain.periodic[a] && c.domain.length(a) < 2 * range)
+      throw InputError(fmt::format(
+          "{}: [domain] is periodic along {}, but hi - lo = {:.6g} m there is shorter than twice the interaction "
+          "range, 2 (2 R_max + skin) = {:.6g} m (largest grain radius R_max = {:.4g} m, skin = {:.4g} m): a pair "
+          "would meet through two of its periodic images. Expected hi - lo >= {:.6g} m along {}, or periodic = false "
+          "along it",
+          c.where_domain, "xyz"[a], c.domain.length(a), 2 * range, r_max, skin, 2 * range, "xyz"[a]));
+}
+}  // namespace
+
 BuiltCase build_case(const CaseConfig& c, const BuildOptions& opt) {
   BuiltCase b;
   state::MaterialTable mats;
@@ -558,6 +590,7 @@ BuiltCase build_case(const CaseConfig& c, const BuildOptions& opt) {
   b.sim = std::make_unique<sim::Simulation>(std::move(mats), cfg);
   add_walls(c, b);
   insert_sources(c, *b.sim, "", b.granules);
+  check_periodic_length(c, *b.sim);
   for (auto& w : check_end_conditions(c, b)) b.warnings.push_back(std::move(w));
   return b;
 }

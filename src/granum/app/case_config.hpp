@@ -210,6 +210,7 @@ struct CaseConfig {
   SimulationSpec simulation;
   bool has_domain = false;
   Domain domain;
+  std::string where_domain;  // where [domain] hi was given
   contact::ContactLawConfig law;
   std::string preset;
   std::vector<MaterialSpec> materials;

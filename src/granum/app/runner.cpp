@@ -67,30 +67,6 @@ Runner::Runner(const CaseConfig& c, BuiltCase b, RunOptions o)
   share_out();  // on several MPI ranks (runner_ranks.cpp)
 }
 
-protocol::LabContext Runner::lab_context() {
-  return protocol::LabContext{*b_.sim,
-                              [this]() -> const sim::Simulation& { return view(); },
-                              [this](int w, const Vec3& shift) {
-                                walls::Wall& wall = b_.sim->walls()[static_cast<std::size_t>(w)];
-                                wall.point = wall.point + shift;
-                                wall.displacement = wall.displacement + shift;
-                                b_.sim->invalidate_neighbors();
-                                view_.reset();  // the replica's walls are the old ones
-                              },
-                              c_,
-                              b_,
-                              st_,
-                              o_.out,
-                              [this](const std::string& k, const std::string& m) { event(k, m); },
-                              [this](const std::string& m) { warn(m); },
-                              [this](int w, const ServoSpec& sv) {
-                                MotionSpec m;
-                                m.motion.kind = walls::MotionKind::controlled;
-                                m.servo = sv;
-                                set_motion(w, m);
-                              }};
-}
-
 std::string Runner::series_header_all() const {
   std::string h = series_header(*b_.sim);
   for (const auto& l : labs_) h += l->series_header();

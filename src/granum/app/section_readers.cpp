@@ -34,6 +34,7 @@ void read_domain(const TableReader& r, CaseConfig& c) {
   c.has_domain = true;
   c.domain.lo = r.vec3("lo");
   c.domain.hi = r.vec3("hi");
+  c.where_domain = where(r.node("hi")->source());
   for (int a = 0; a < 3; ++a)
     if (!(c.domain.hi[a] > c.domain.lo[a]))
       r.fail("hi", fmt::format("must exceed lo along every axis (axis {} is not)", "xyz"[a]));
