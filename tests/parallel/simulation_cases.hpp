@@ -226,9 +226,10 @@ inline std::unique_ptr<sim::Simulation> pour() {
   return s;
 }
 
-// 520 grains (solid fraction 0.35) in a box periodic along x, y and z, 40 x 16 x 16 mm, colliding: the linear law (the
-// scalar rows), cut along the periodic x, so pairs and ghosts cross the seam.
-inline std::unique_ptr<sim::Simulation> periodic_gas() {
+// n colliding grains of r0 to r1 scattered at speeds up to `speed` in a box from the origin to hi,
+// periodic along x, y and z, without gravity: the linear law (the scalar rows).
+inline std::unique_ptr<sim::Simulation> periodic_box_gas(Vec3 hi, int n, real_t r0, real_t r1, real_t speed,
+                                                         std::uint64_t seed) {
   state::MaterialTable mt;
   mt.add(test::material(1e7, 0.3, 2500, 0.3, 0.4, 0.02));
   sim::SimulationConfig cfg;
@@ -237,11 +238,17 @@ inline std::unique_ptr<sim::Simulation> periodic_gas() {
   cfg.gravity = {};
   cfg.parallel_min = 0;
   cfg.domain.lo = {0, 0, 0};
-  cfg.domain.hi = {0.04, 0.016, 0.016};
+  cfg.domain.hi = hi;
   cfg.domain.periodic[0] = cfg.domain.periodic[1] = cfg.domain.periodic[2] = true;
   auto s = std::make_unique<sim::Simulation>(mt, cfg);
-  scatter(*s, 520, {0, 0, 0}, {0.04, 0.016, 0.016}, 1e-3, 1.4e-3, 1.5, 11);
+  scatter(*s, n, {0, 0, 0}, hi, r0, r1, speed, seed);
   return s;
+}
+
+// 520 grains (solid fraction 0.35) in a box periodic along x, y and z, 40 x 16 x 16 mm, cut along
+// the periodic x, so pairs and ghosts cross the seam.
+inline std::unique_ptr<sim::Simulation> periodic_gas() {
+  return periodic_box_gas({0.04, 0.016, 0.016}, 520, 1e-3, 1.4e-3, 1.5, 11);
 }
 
 // 40 grains of 0.5 to 0.7 mm in a box periodic along x, y and z of 6 x 4 x 4 mm, a period only a
@@ -250,19 +257,7 @@ inline std::unique_ptr<sim::Simulation> periodic_gas() {
 // their images, on 3 and 4 the slabs are thinner than the halo and a rank's own grains come within
 // reach across the seam (cases the halo once refused).
 inline std::unique_ptr<sim::Simulation> short_periodic_gas() {
-  state::MaterialTable mt;
-  mt.add(test::material(1e7, 0.3, 2500, 0.3, 0.4, 0.02));
-  sim::SimulationConfig cfg;
-  cfg.law = contact::ContactLawConfig::preset("linear");
-  cfg.dt = 1e-5;
-  cfg.gravity = {};
-  cfg.parallel_min = 0;
-  cfg.domain.lo = {0, 0, 0};
-  cfg.domain.hi = {0.006, 0.004, 0.004};
-  cfg.domain.periodic[0] = cfg.domain.periodic[1] = cfg.domain.periodic[2] = true;
-  auto s = std::make_unique<sim::Simulation>(mt, cfg);
-  scatter(*s, 40, {0, 0, 0}, {0.006, 0.004, 0.004}, 0.5e-3, 0.7e-3, 2.0, 17);
-  return s;
+  return periodic_box_gas({0.006, 0.004, 0.004}, 40, 0.5e-3, 0.7e-3, 2.0, 17);
 }
 
 // A bonded bar of 12 x 3 x 3 touching grains (1 mm), spun and stretched so that bonds break, in

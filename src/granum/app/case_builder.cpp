@@ -472,24 +472,24 @@ std::int64_t insert_sources(const CaseConfig& c, sim::Simulation& sim, const std
 
 namespace {
 // A periodic axis must be longer than twice the interaction range 2 R_max + skin, else a pair would
-// meet through two of its images (neighbor/neighbor_list.hpp): refused here with the keys, from the
-// grains placed and the pours' largest sizes, rather than at the first step.
+// meet through two of its images (neighbor/neighbor_list.hpp): refused here with the keys rather
+// than at a step. The range is bounded over the run: R_max over the grains placed and the pours'
+// largest sizes; the default skin (0.2 R_min, Simulation::prepare) is largest at the first step,
+// which sees the grains placed alone (pours come later and only lower R_min), or, with pours alone,
+// at most 0.2 of their largest radius.
 void check_periodic_length(const CaseConfig& c, const sim::Simulation& sim) {
   if (!c.has_domain || !c.domain.any_periodic()) return;
-  real_t r_max = 0, r_min = std::numeric_limits<real_t>::max();
+  real_t r_max = 0, r_min_placed = std::numeric_limits<real_t>::max(), r_max_poured = 0;
   const auto& p = sim.particles();
   for (std::size_t k = 0; k < p.n_owned(); ++k) {
     r_max = std::max(r_max, p.radius[k]);
-    r_min = std::min(r_min, p.radius[k]);
+    r_min_placed = std::min(r_min_placed, p.radius[k]);
   }
   for (const auto& s : c.sources)
-    if (s.pour) {
-      const auto d = make_distribution(s.dist);
-      r_max = std::max(r_max, d.d_max() / 2);
-      r_min = std::min(r_min, d.d_min() / 2);
-    }
+    if (s.pour) r_max_poured = std::max(r_max_poured, make_distribution(s.dist).d_max() / 2);
+  r_max = std::max(r_max, r_max_poured);
   if (!(r_max > 0)) return;
-  const real_t skin = c.simulation.skin > 0 ? c.simulation.skin : 0.2 * r_min;  // as Simulation::prepare
+  const real_t skin = c.simulation.skin > 0 ? c.simulation.skin : 0.2 * (p.n_owned() > 0 ? r_min_placed : r_max_poured);
   const real_t range = 2 * r_max + skin;
   for (int a = 0; a < 3; ++a)
     if (c.domain.periodic[a] && c.domain.length(a) < 2 * range)

@@ -58,7 +58,6 @@ Halo build_halo(state::ParticleStore& p, const Slabs& s, double width, Comm& com
       for (int r = r0; r <= r1; ++r)
         if (r != me && std::find(to.begin(), to.end(), r) == to.end()) to.push_back(r);
     }
-    std::sort(to.begin(), to.end());
     for (const int r : to) {
       Writer(out[static_cast<std::size_t>(r)]).put(p.record(k));
       h.send[static_cast<std::size_t>(r)].push_back(static_cast<index_t>(k));
