@@ -137,6 +137,14 @@ void scalar_row(Rows& s, std::size_t r, real_t dt, real_t& ratio, Branches* b = 
   }
 }
 
+// R, m, 1/I of each grain side by side (PairKernelRows::props)
+std::vector<real_t> props_of(const std::vector<real_t>& r, const std::vector<real_t>& m,
+                             const std::vector<real_t>& ii) {
+  std::vector<real_t> p;
+  for (std::size_t k = 0; k < r.size(); ++k) p.insert(p.end(), {r[k], m[k], ii[k]});
+  return p;
+}
+
 sim::PairKernelRows view(Rows& s, const std::vector<real_t>& table, real_t dt, bool uniform) {
   sim::PairKernelRows a;
   a.i = s.i.data();
@@ -168,15 +176,19 @@ void check_law(sim::SimdPairLaw law, const char* name) {
   const std::vector<std::int64_t> targets = hwy::SupportedAndGeneratedTargets();
   ASSERT_FALSE(targets.empty());
   for (std::int64_t target : targets)
-    for (bool uniform : {false, true}) {
+    for (int variant = 0; variant < 3; ++variant) {
+      // two materials; one material; one material with the grains' R, m, 1/I side by side (props)
+      const bool uniform = variant > 0, with_props = variant == 2;
       hwy::SetSupportedTargetsForTest(target);
       Rows ref = random_rows(m, 99, uniform), vec = random_rows(m, 99, uniform);
       const std::vector<real_t> table = sim::simd_pair_table(vec.pairs);
+      const std::vector<real_t> props = props_of(vec.radius, vec.mass, vec.inv_inertia);
       real_t ratio_ref = 0, ratio_vec = 0;
       Branches br;
       for (int step = 0; step < 3; ++step) {  // three steps: the history each step leaves is read by the next
         for (std::size_t r = 0; r < m; ++r) scalar_row<Law>(ref, r, dt, ratio_ref, step == 2 ? &br : nullptr);
-        const sim::PairKernelRows a = view(vec, table, dt, uniform);
+        sim::PairKernelRows a = view(vec, table, dt, uniform);
+        if (with_props) a.props = props.data();
         std::size_t done = sim::pair_kernel_simd(law, a, 0, m, ratio_vec);
         ASSERT_GT(done, m - 64) << hwy::TargetName(target) << ": the kernel left more than a vector";
         for (; done < m; ++done) scalar_row<Law>(vec, done, dt, ratio_vec);
@@ -201,7 +213,8 @@ void check_law(sim::SimdPairLaw law, const char* name) {
       std::printf(
           "[simd] %s on %s, %s: %zu rows, %d touching (%d sliding, %d sticking), bitwise equal to the scalar "
           "row\n",
-          name, hwy::TargetName(target), uniform ? "one material" : "two materials", m, touching, br.sliding,
+          name, hwy::TargetName(target),
+          with_props ? "one material, props" : (uniform ? "one material" : "two materials"), m, touching, br.sliding,
           br.sticking);
     }
   hwy::SetSupportedTargetsForTest(0);
@@ -263,7 +276,8 @@ WallCase random_walls(std::size_t m) {
   for (std::size_t r = 0; r < m; ++r) {
     const real_t rad = rng.uniform(0.3e-3, 0.6e-3);
     const int kind = static_cast<int>(r % 5);
-    const int w = r % 40 == 7 ? 2 : static_cast<int>(r % 2);
+    // the first quarter on the floor alone (vectors without a cylinder row), then both walls
+    const int w = r % 40 == 7 ? 2 : (r < m / 4 ? 0 : static_cast<int>(r % 2));
     Vec3 x;
     if (w == 0) {  // near the floor: touching or apart by up to 2 %
       x = {rng.uniform(-0.004, 0.004), rng.uniform(-0.004, 0.004), rad * (1 + rng.uniform(-0.04, 0.02))};
@@ -329,62 +343,65 @@ template <class Law>
 void check_walls(sim::SimdPairLaw law, const char* name) {
   constexpr std::size_t m = 3001;
   constexpr real_t dt = 2e-6;
-  for (std::int64_t target : hwy::SupportedAndGeneratedTargets()) {
-    hwy::SetSupportedTargetsForTest(target);
-    WallCase ref = random_walls(m), vec = random_walls(m);
-    std::vector<real_t> wall_table;
-    sim::fill_simd_wall_table(vec.walls, wall_table);
-    const std::vector<real_t> pair_table = sim::simd_pair_table(vec.pairs);
-    real_t ratio_ref = 0, ratio_vec = 0;
-    std::size_t by_scalar = 0;
-    for (int step = 0; step < 3; ++step) {
-      for (std::size_t r = 0; r < m; ++r) scalar_wall_row<Law>(ref, r, dt, ratio_ref);
-      sim::WallKernelRows a;
-      a.p = vec.p.data();
-      a.w = vec.w.data();
-      a.x = vec.x.data();
-      a.v = vec.v.data();
-      a.omega = vec.omega.data();
-      a.radius = vec.radius.data();
-      a.mass = vec.mass.data();
-      a.inv_inertia = vec.inv_inertia.data();
-      a.material = vec.material.data();
-      a.n_materials = 2;
-      a.wall_table = wall_table.data();
-      a.pair_table = pair_table.data();
-      a.xi = vec.xi.data();
-      a.f = vec.f.data();
-      a.t = vec.t.data();
-      a.x_c = vec.x_c.data();
-      a.overlap = vec.overlap.data();
-      a.touching = vec.touching.data();
-      a.dt = dt;
-      for (std::size_t r = 0; r < m;) {  // as Simulation::wall_forces
-        r = sim::wall_kernel_simd(law, a, r, m, ratio_vec);
-        for (const std::size_t stop = std::min(m, r + 8); r < stop; ++r, ++by_scalar)
-          scalar_wall_row<Law>(vec, r, dt, ratio_vec);
+  for (std::int64_t target : hwy::SupportedAndGeneratedTargets())
+    for (bool with_props : {false, true}) {
+      hwy::SetSupportedTargetsForTest(target);
+      WallCase ref = random_walls(m), vec = random_walls(m);
+      const std::vector<real_t> props = props_of(vec.radius, vec.mass, vec.inv_inertia);
+      std::vector<real_t> wall_table;
+      sim::fill_simd_wall_table(vec.walls, wall_table);
+      const std::vector<real_t> pair_table = sim::simd_pair_table(vec.pairs);
+      real_t ratio_ref = 0, ratio_vec = 0;
+      std::size_t by_scalar = 0;
+      for (int step = 0; step < 3; ++step) {
+        for (std::size_t r = 0; r < m; ++r) scalar_wall_row<Law>(ref, r, dt, ratio_ref);
+        sim::WallKernelRows a;
+        a.p = vec.p.data();
+        a.w = vec.w.data();
+        a.x = vec.x.data();
+        a.v = vec.v.data();
+        a.omega = vec.omega.data();
+        a.radius = vec.radius.data();
+        a.mass = vec.mass.data();
+        a.inv_inertia = vec.inv_inertia.data();
+        if (with_props) a.props = props.data();
+        a.material = vec.material.data();
+        a.n_materials = 2;
+        a.wall_table = wall_table.data();
+        a.pair_table = pair_table.data();
+        a.xi = vec.xi.data();
+        a.f = vec.f.data();
+        a.t = vec.t.data();
+        a.x_c = vec.x_c.data();
+        a.overlap = vec.overlap.data();
+        a.touching = vec.touching.data();
+        a.dt = dt;
+        for (std::size_t r = 0; r < m;) {  // as Simulation::wall_forces
+          r = sim::wall_kernel_simd(law, a, r, m, ratio_vec);
+          for (const std::size_t stop = std::min(m, r + 8); r < stop; ++r, ++by_scalar)
+            scalar_wall_row<Law>(vec, r, dt, ratio_vec);
+        }
       }
+      int differ = 0, touching = 0;
+      for (std::size_t r = 0; r < m; ++r) {
+        touching += ref.touching[r];
+        const bool eq = same(ref.f[r], vec.f[r]) && same(ref.t[r], vec.t[r]) && same(ref.xi[r], vec.xi[r]) &&
+                        same(ref.x_c[r], vec.x_c[r]) && ref.touching[r] == vec.touching[r] &&
+                        std::memcmp(&ref.overlap[r], &vec.overlap[r], sizeof(real_t)) == 0;
+        if (!eq && differ++ < 3)
+          ADD_FAILURE() << name << " walls on " << hwy::TargetName(target) << ": row " << r << " (wall " << ref.w[r]
+                        << ") differs: f " << ref.f[r].x << " vs " << vec.f[r].x;
+      }
+      EXPECT_EQ(differ, 0) << name << " walls on " << hwy::TargetName(target);
+      EXPECT_EQ(std::memcmp(&ratio_ref, &ratio_vec, sizeof(real_t)), 0);
+      EXPECT_GT(touching, static_cast<int>(m / 3));
+      EXPECT_LT(touching, static_cast<int>(m));
+      EXPECT_LT(by_scalar, m);  // most rows ran in the kernel
+      std::printf(
+          "[simd] %s wall rows on %s%s: %zu rows, %d touching, %zu row evaluations by the scalar row (disk "
+          "walls, tails), bitwise equal\n",
+          name, hwy::TargetName(target), with_props ? ", props" : "", m, touching, by_scalar);
     }
-    int differ = 0, touching = 0;
-    for (std::size_t r = 0; r < m; ++r) {
-      touching += ref.touching[r];
-      const bool eq = same(ref.f[r], vec.f[r]) && same(ref.t[r], vec.t[r]) && same(ref.xi[r], vec.xi[r]) &&
-                      same(ref.x_c[r], vec.x_c[r]) && ref.touching[r] == vec.touching[r] &&
-                      std::memcmp(&ref.overlap[r], &vec.overlap[r], sizeof(real_t)) == 0;
-      if (!eq && differ++ < 3)
-        ADD_FAILURE() << name << " walls on " << hwy::TargetName(target) << ": row " << r << " (wall " << ref.w[r]
-                      << ") differs: f " << ref.f[r].x << " vs " << vec.f[r].x;
-    }
-    EXPECT_EQ(differ, 0) << name << " walls on " << hwy::TargetName(target);
-    EXPECT_EQ(std::memcmp(&ratio_ref, &ratio_vec, sizeof(real_t)), 0);
-    EXPECT_GT(touching, static_cast<int>(m / 3));
-    EXPECT_LT(touching, static_cast<int>(m));
-    EXPECT_LT(by_scalar, m);  // most rows ran in the kernel
-    std::printf(
-        "[simd] %s wall rows on %s: %zu rows, %d touching, %zu row evaluations by the scalar row (disk "
-        "walls, tails), bitwise equal\n",
-        name, hwy::TargetName(target), m, touching, by_scalar);
-  }
   hwy::SetSupportedTargetsForTest(0);
 }
 

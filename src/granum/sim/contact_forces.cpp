@@ -101,6 +101,7 @@ void Simulation::rebuild() {
   // The rest of the old rows is dead (the next pair_forces() writes every row): freed before the
   // neighbour search, so that the new rows take the place of the old ones, not more.
   std::vector<index_t>().swap(pc_.j);
+  std::vector<real_t>().swap(props_simd_);
   std::vector<Vec3>().swap(pc_.f);
   std::vector<Vec3>().swap(pc_.t_j);
   std::vector<std::uint8_t>().swap(pc_.touching);
@@ -372,6 +373,16 @@ void Simulation::pair_forces() {
       rows.omega = p_.omega.data();
       rows.radius = p_.radius.data();
       rows.inv_inertia = p_.inv_inertia.data();
+      props_simd_.resize(3 * n);  // freed by rebuild(), not to add to its peak
+      team_->for_shares(n, loop_min(), [&](int, std::size_t lo, std::size_t hi) {
+        for (std::size_t k = lo; k < hi; ++k) {
+          real_t* q = props_simd_.data() + 3 * k;
+          q[0] = p_.radius[k];
+          q[1] = p_.mass[k];
+          q[2] = p_.inv_inertia[k];
+        }
+      });
+      rows.props = props_simd_.data();
       rows.material = p_.material.data();
       rows.n_materials = nm;
       rows.uniform_pair = uniform_material_ >= 0 ? uniform_material_ * (nm + 1) : -1;
@@ -488,6 +499,8 @@ void Simulation::wall_forces() {
     rows.radius = p_.radius.data();
     rows.mass = p_.mass.data();
     rows.inv_inertia = p_.inv_inertia.data();
+    // pair_forces() fills the props in every step and compute_forces() before it calls this
+    rows.props = props_simd_.size() == 3 * p_.size() ? props_simd_.data() : nullptr;
     rows.material = p_.material.data();
     rows.n_materials = static_cast<int>(nm);
     rows.wall_table = wall_table_simd_.data();

@@ -34,8 +34,42 @@ struct V3 {
 HWY_INLINE V3 gather3(const D d, const real_t* p, hn::Vec<DI> idx) {
   return {hn::GatherIndex(d, p, idx), hn::GatherIndex(d, p + 1, idx), hn::GatherIndex(d, p + 2, idx)};
 }
-// base[slot] for Vec3 rows, idx3 = 3 slot.
-HWY_INLINE V3 load3(const D d, const Vec3* base, hn::Vec<DI> idx3) { return gather3(d, &base->x, idx3); }
+
+// The three doubles at p + stride * slot[k] for the N lanes k, slot[] the lanes' indices in memory:
+// with AVX-512 eight masked 256-bit loads and a transpose (11 shuffles), with AVX2 four 128-bit and
+// four 64-bit loads and 7 shuffles: about half the time of three gathers (the contact kernel 20 %
+// faster, bench/README.md); on other targets the gathers. The same values either way.
+HWY_INLINE V3 load3_at(const D d, const real_t* p, const int32_t* slot, size_t stride, hn::Vec<DI> idx) {
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+  (void)d;
+  (void)idx;
+  const __mmask8 m = 0x7;  // the fourth double is not read: no load past an array's end
+  auto q = [&](int k) { return _mm256_maskz_loadu_pd(m, p + stride * static_cast<size_t>(slot[k])); };
+  auto pair = [&](int k) { return _mm512_insertf64x4(_mm512_castpd256_pd512(q(k)), q(k + 1), 1); };
+  const __m512d z01 = pair(0), z23 = pair(2), z45 = pair(4), z67 = pair(6);
+  // per 128-bit lane: [x0 x2 | z0 z2 | x1 x3 | z1 z3], [y0 y2 | - | y1 y3 | -], and lanes 4-7 so
+  const __m512d t0 = _mm512_unpacklo_pd(z01, z23), t1 = _mm512_unpackhi_pd(z01, z23);
+  const __m512d t2 = _mm512_unpacklo_pd(z45, z67), t3 = _mm512_unpackhi_pd(z45, z67);
+  const __m512i first = _mm512_set_epi64(13, 9, 12, 8, 5, 1, 4, 0);
+  const __m512i third = _mm512_set_epi64(15, 11, 14, 10, 7, 3, 6, 2);
+  return {V{_mm512_permutex2var_pd(t0, first, t2)}, V{_mm512_permutex2var_pd(t1, first, t3)},
+          V{_mm512_permutex2var_pd(t0, third, t2)}};
+#elif HWY_TARGET == HWY_AVX2
+  (void)d;
+  (void)idx;
+  auto at = [&](int k) { return p + stride * static_cast<size_t>(slot[k]); };
+  // [x0 y0 | x2 y2] and [x1 y1 | x3 y3]; the z as [z0 - | z2 -] and [z1 - | z3 -]
+  const __m256d xy02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(at(0))), _mm_loadu_pd(at(2)), 1);
+  const __m256d xy13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(at(1))), _mm_loadu_pd(at(3)), 1);
+  const __m256d z02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_sd(at(0) + 2)), _mm_load_sd(at(2) + 2), 1);
+  const __m256d z13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_sd(at(1) + 2)), _mm_load_sd(at(3) + 2), 1);
+  return {V{_mm256_unpacklo_pd(xy02, xy13)}, V{_mm256_unpackhi_pd(xy02, xy13)}, V{_mm256_unpacklo_pd(z02, z13)}};
+#else
+  (void)slot;
+  const auto is = hn::Mul(idx, hn::Set(DI(), static_cast<int64_t>(stride)));
+  return gather3(d, p, is);
+#endif
+}
 // Rows r .. r + N - 1 of a Vec3 array, and back.
 HWY_INLINE V3 load_rows3(const D d, const Vec3* rows) {
   V3 v;
@@ -70,6 +104,17 @@ HWY_INLINE V periodic_axis(V d, V half, V neg_half, V L) {
   return hn::IfThenElse(hn::Gt(d, half), hn::Sub(d, L), hn::IfThenElse(hn::Lt(d, neg_half), hn::Add(d, L), d));
 }
 
+// raise_overlap_ratio (contact_forces.cpp) per lane: the maximum of delta / r_min over the touching
+// rows, a NaN ratio leaving it unchanged. As there, the division is skipped where it cannot raise
+// the lane's maximum (delta <= vmax r_min (1 - 1e-12) in every touching lane), which is then
+// bitwise that of dividing every row.
+HWY_INLINE V raise_ratio(const D d, V vmax, V delta, V r_min, M touch) {
+  const M below = hn::Le(delta, hn::Mul(hn::Mul(vmax, r_min), hn::Set(d, 1.0 - 1e-12)));
+  if (hn::AllFalse(d, hn::AndNot(below, touch))) return vmax;
+  const V ratio = hn::Div(delta, r_min);
+  return hn::Max(vmax, hn::IfThenElseZero(hn::AndNot(hn::IsNaN(ratio), touch), ratio));
+}
+
 struct Params {
   V E, G, gamma, mu, mu_roll, limit;
 };
@@ -83,7 +128,7 @@ struct LawOut {
 template <bool Cdt>
 HWY_INLINE LawOut evaluate_law(const D d, const V3 n, const V delta, const V r_eff, const V m_eff, const V lever_i,
                                const V lever_j, const V3 v_rel, const V3 w_rel, const V iis, const Params& pp,
-                               const V3 xi_in, const V dt) {
+                               const V3 xi_in, const V dt, const M touch) {
   const V zero = hn::Zero(d);
   const V half = hn::Set(d, 0.5);
   const auto& [E, G, gamma, mu, mu_roll, limit] = pp;
@@ -147,9 +192,18 @@ HWY_INLINE LawOut evaluate_law(const D d, const V3 n, const V delta, const V r_e
     const V m = hn::Mul(hn::Mul(mu_roll, hn::Abs(f_el)), r_eff);
     const V wn = hn::Sqrt(w2);
     const M cap = hn::Gt(hn::Mul(hn::Mul(m, iis), dt), wn);
-    const V3 m_cap = scale3(w, hn::Div(hn::Set(d, -1.0), hn::Mul(iis, dt)));
-    const V3 m_free = scale3(w, hn::Div(hn::Neg(m), wn));
-    m_r = zero_unless3(hn::Not(hn::Or(hn::Eq(w2, zero), hn::Eq(mu_roll, zero))), select3(cap, m_cap, m_free));
+    const M rolls = hn::AndNot(hn::Or(hn::Eq(w2, zero), hn::Eq(mu_roll, zero)), touch);
+    // A side that no touching, rolling lane takes is not formed (its division is skipped): the
+    // others lanes' torques are zeroed here or at the store.
+    if (hn::AllFalse(d, hn::AndNot(cap, rolls))) {  // every such lane at the cap
+      m_r = zero_unless3(rolls, scale3(w, hn::Div(hn::Set(d, -1.0), hn::Mul(iis, dt))));
+    } else if (hn::AllFalse(d, hn::And(cap, rolls))) {  // none at the cap
+      m_r = zero_unless3(rolls, scale3(w, hn::Div(hn::Neg(m), wn)));
+    } else {
+      const V3 m_cap = scale3(w, hn::Div(hn::Set(d, -1.0), hn::Mul(iis, dt)));
+      const V3 m_free = scale3(w, hn::Div(hn::Neg(m), wn));
+      m_r = zero_unless3(rolls, select3(cap, m_cap, m_free));
+    }
   }
 
   // Law::evaluate: totals
@@ -169,7 +223,7 @@ size_t PairRows(const PairKernelRows& a, size_t begin, size_t end, real_t& max_r
   const V zero = hn::Zero(d);
   const V half = hn::Set(d, 0.5);
   const V dt = hn::Set(d, a.dt);
-  V vmax = zero;
+  V vmax = hn::Set(d, max_ratio);
   V per_half[3], per_neg_half[3], per_L[3];
   for (int k = 0; k < 3; ++k) {
     const real_t L = a.dom.hi[k] - a.dom.lo[k];
@@ -186,19 +240,28 @@ size_t PairRows(const PairKernelRows& a, size_t begin, size_t end, real_t& max_r
     const auto j32 = hn::LoadU(d32, a.j + r);
     const auto ii = hn::PromoteTo(di, i32);
     const auto jj = hn::PromoteTo(di, j32);
-    const auto i3 = hn::Add(hn::Add(ii, ii), ii);
-    const auto j3 = hn::Add(hn::Add(jj, jj), jj);
 
     // pair_forces: d = x_i - x_j (minimum image), touching unless dist2 >= rs^2 or dist2 == 0
-    const V3 xi_ = load3(d, a.x, i3);
-    const V3 xj_ = load3(d, a.x, j3);
+    const index_t* si = a.i + (r - a.chunk_first);
+    const index_t* sj = a.j + r;
+    const V3 xi_ = load3_at(d, &a.x->x, si, 3, ii);
+    const V3 xj_ = load3_at(d, &a.x->x, sj, 3, jj);
     V3 dv = sub3(xi_, xj_);
     if (a.dom.periodic[0]) dv.x = periodic_axis(dv.x, per_half[0], per_neg_half[0], per_L[0]);
     if (a.dom.periodic[1]) dv.y = periodic_axis(dv.y, per_half[1], per_neg_half[1], per_L[1]);
     if (a.dom.periodic[2]) dv.z = periodic_axis(dv.z, per_half[2], per_neg_half[2], per_L[2]);
     const V dist2 = dot3(dv, dv);
-    const V r_i = hn::GatherIndex(d, a.radius, ii);
-    const V r_j = hn::GatherIndex(d, a.radius, jj);
+    V r_i, r_j, m_i, m_j, ii_i, ii_j;
+    if (a.props) {
+      const V3 pi = load3_at(d, a.props, si, 3, ii), pj = load3_at(d, a.props, sj, 3, jj);
+      r_i = pi.x, m_i = pi.y, ii_i = pi.z;
+      r_j = pj.x, m_j = pj.y, ii_j = pj.z;
+    } else {
+      r_i = hn::GatherIndex(d, a.radius, ii), m_i = hn::GatherIndex(d, a.mass, ii);
+      r_j = hn::GatherIndex(d, a.radius, jj), m_j = hn::GatherIndex(d, a.mass, jj);
+      ii_i = Cdt ? hn::GatherIndex(d, a.inv_inertia, ii) : zero;
+      ii_j = Cdt ? hn::GatherIndex(d, a.inv_inertia, jj) : zero;
+    }
     const V rs = hn::Add(r_i, r_j);
     const M touch = hn::Not(hn::Or(hn::Ge(dist2, hn::Mul(rs, rs)), hn::Eq(dist2, zero)));
     if (hn::AllFalse(d, touch)) {
@@ -220,15 +283,14 @@ size_t PairRows(const PairKernelRows& a, size_t begin, size_t end, real_t& max_r
     const V lever_i = hn::Sub(r_i, hn::Mul(half, delta));
     const V lever_j = hn::Sub(r_j, hn::Mul(half, delta));
     // contact::effective_radius_mass
-    const V m_i = hn::GatherIndex(d, a.mass, ii), m_j = hn::GatherIndex(d, a.mass, jj);
     const V ms = hn::Add(m_i, m_j);
     const V inv = hn::Div(hn::Set(d, 1.0), hn::Mul(rs, ms));
     const V r_eff = hn::Mul(hn::Mul(hn::Mul(r_i, r_j), ms), inv);
     const V m_eff = hn::Mul(hn::Mul(hn::Mul(m_i, m_j), rs), inv);
-    const V3 w_i = load3(d, a.omega, i3);
-    const V3 w_j = load3(d, a.omega, j3);
+    const V3 w_i = load3_at(d, &a.omega->x, si, 3, ii);
+    const V3 w_j = load3_at(d, &a.omega->x, sj, 3, jj);
     const V3 lever_w = add3(scale3(w_i, lever_i), scale3(w_j, lever_j));
-    const V3 v_rel = sub3(sub3(load3(d, a.v, i3), load3(d, a.v, j3)), cross3(lever_w, n));
+    const V3 v_rel = sub3(sub3(load3_at(d, &a.v->x, si, 3, ii), load3_at(d, &a.v->x, sj, 3, jj)), cross3(lever_w, n));
 
     // the pair's parameters
     Params pp;
@@ -255,9 +317,9 @@ size_t PairRows(const PairKernelRows& a, size_t begin, size_t end, real_t& max_r
     }
 
     const V3 xi_in = load_rows3(d, a.xi + r);
-    const V iis = Cdt ? hn::Add(hn::GatherIndex(d, a.inv_inertia, ii), hn::GatherIndex(d, a.inv_inertia, jj)) : zero;
-    const LawOut o =
-        evaluate_law<Cdt>(d, n, delta, r_eff, m_eff, lever_i, lever_j, v_rel, sub3(w_i, w_j), iis, pp, xi_in, dt);
+    const V iis = Cdt ? hn::Add(ii_i, ii_j) : zero;
+    const LawOut o = evaluate_law<Cdt>(d, n, delta, r_eff, m_eff, lever_i, lever_j, v_rel, sub3(w_i, w_j), iis, pp,
+                                       xi_in, dt, touch);
     const V3& f = o.f;
     const V3& t_i = o.t_i;
     const V3& t_j = o.t_j;
@@ -275,8 +337,7 @@ size_t PairRows(const PairKernelRows& a, size_t begin, size_t end, real_t& max_r
     // raise_overlap_ratio (contact_forces.cpp): the maximum of delta / min(R_i, R_j) over the
     // touching rows; a NaN ratio leaves it unchanged there too.
     const V r_min = hn::IfThenElse(hn::Lt(r_i, r_j), r_i, r_j);
-    const V ratio = hn::Div(delta, r_min);
-    vmax = hn::Max(vmax, hn::IfThenElseZero(hn::AndNot(hn::IsNaN(ratio), touch), ratio));
+    vmax = raise_ratio(d, vmax, delta, r_min, touch);
   }
   max_ratio = std::max(max_ratio, hn::GetLane(hn::MaxOfLanes(d, vmax)));
   return r;
@@ -295,7 +356,7 @@ size_t WallRows(const WallKernelRows& a, size_t begin, size_t end, real_t& max_r
   const V half = hn::Set(d, 0.5);
   const V dt = hn::Set(d, a.dt);
   const V far = hn::Set(d, std::numeric_limits<real_t>::max());
-  V vmax = zero;
+  V vmax = hn::Set(d, max_ratio);
   const real_t* wt = a.wall_table;
   const real_t* pt = a.pair_table;
   size_t r = begin;
@@ -303,7 +364,6 @@ size_t WallRows(const WallKernelRows& a, size_t begin, size_t end, real_t& max_r
     const auto k32 = hn::LoadU(d32, a.p + r);
     const auto w32 = hn::LoadU(d32, a.w + r);
     const auto kk = hn::PromoteTo(di, k32);
-    const auto k3 = hn::Add(hn::Add(kk, kk), kk);
     const auto wrow = hn::ShiftLeft<4>(hn::PromoteTo(di, w32));  // * kWallFields
     static_assert(kWallFields == 16);
     const V kind = hn::GatherIndex(d, wt + wf_kind, wrow);
@@ -312,27 +372,38 @@ size_t WallRows(const WallKernelRows& a, size_t begin, size_t end, real_t& max_r
     if (!hn::AllTrue(d, hn::Or(is_plane, is_cyl))) return r;
 
     // Wall::gap
-    const V3 x = load3(d, a.x, k3);
-    const V rad = hn::GatherIndex(d, a.radius, kk);
-    const V3 pnt = gather3(d, wt + wf_point, wrow);
-    const V3 nrm = gather3(d, wt + wf_normal, wrow);
+    const index_t* sk = a.p + r;
+    const int* sw = a.w + r;
+    const V3 x = load3_at(d, &a.x->x, sk, 3, kk);
+    const V3 props = a.props ? load3_at(d, a.props, sk, 3, kk)
+                             : V3{hn::GatherIndex(d, a.radius, kk), hn::GatherIndex(d, a.mass, kk),
+                                  Cdt ? hn::GatherIndex(d, a.inv_inertia, kk) : zero};
+    const V rad = props.x;
+    const auto ww = hn::PromoteTo(di, w32);
+    const V3 pnt = load3_at(d, wt + wf_point, sw, kWallFields, ww);
+    const V3 nrm = load3_at(d, wt + wf_normal, sw, kWallFields, ww);
     const V3 dx = sub3(x, pnt);
     const V along = dot3(dx, nrm);
     // plane: n = normal, gap = (x - point).normal - r
     const V gap_plane = hn::Sub(along, rad);
     // cylinder: outside its length: n = 0, gap = far; on the axis: n = 0, gap = radius - r;
     // else n = -radial / rho, gap = radius - rho - r
-    const V cyl_r = hn::GatherIndex(d, wt + wf_radius, wrow);
-    const V cyl_len = hn::GatherIndex(d, wt + wf_length, wrow);
-    const auto outside = hn::Or(hn::Lt(along, zero), hn::Gt(along, cyl_len));
-    const V3 radial = sub3(dx, scale3(nrm, along));
-    const V rho = hn::Sqrt(dot3(radial, radial));
-    const auto on_axis = hn::Eq(rho, zero);
-    const V3 n_cyl = zero_unless3(hn::Not(hn::Or(outside, on_axis)), scale3(radial, hn::Div(hn::Set(d, -1.0), rho)));
-    const V gap_cyl =
-        hn::IfThenElse(outside, far, hn::IfThenElse(on_axis, hn::Sub(cyl_r, rad), hn::Sub(hn::Sub(cyl_r, rho), rad)));
-    const V3 n = select3(is_plane, nrm, n_cyl);
-    const V gap = hn::IfThenElse(is_plane, gap_plane, gap_cyl);
+    V3 n = nrm;
+    V gap = gap_plane;
+    if (!hn::AllFalse(d, is_cyl)) {  // else the cylinder side is not selected in any lane
+      static_assert(wf_length == wf_radius + 1);
+      const V3 cyl = load3_at(d, wt + wf_radius, sw, kWallFields, ww);  // radius, length (and v_x)
+      const V cyl_r = cyl.x, cyl_len = cyl.y;
+      const auto outside = hn::Or(hn::Lt(along, zero), hn::Gt(along, cyl_len));
+      const V3 radial = sub3(dx, scale3(nrm, along));
+      const V rho = hn::Sqrt(dot3(radial, radial));
+      const auto on_axis = hn::Eq(rho, zero);
+      const V3 n_cyl = zero_unless3(hn::Not(hn::Or(outside, on_axis)), scale3(radial, hn::Div(hn::Set(d, -1.0), rho)));
+      const V gap_cyl =
+          hn::IfThenElse(outside, far, hn::IfThenElse(on_axis, hn::Sub(cyl_r, rad), hn::Sub(hn::Sub(cyl_r, rho), rad)));
+      n = select3(is_plane, nrm, n_cyl);
+      gap = hn::IfThenElse(is_plane, gap_plane, gap_cyl);
+    }
     const M touch = hn::Not(hn::Or(hn::Ge(gap, zero), hn::Eq(dot3(n, n), zero)));
     if (hn::AllFalse(d, touch)) {
       for (size_t k = 0; k < N; ++k) {  // as the scalar loop (x_c is left as it was)
@@ -348,22 +419,25 @@ size_t WallRows(const WallKernelRows& a, size_t begin, size_t end, real_t& max_r
 
     // contact::wall_geometry
     const V delta = hn::Neg(gap);
-    const V m_i = hn::GatherIndex(d, a.mass, kk);
+    const V m_i = props.y;
     const V lever_i = hn::Sub(rad, hn::Mul(half, delta));
-    const V3 w_i = load3(d, a.omega, k3);
-    const V3 v_w = gather3(d, wt + wf_velocity, wrow);
-    const V3 v_rel = sub3(sub3(load3(d, a.v, k3), v_w), cross3(scale3(w_i, lever_i), n));
-    const V iis = Cdt ? hn::GatherIndex(d, a.inv_inertia, kk) : zero;
+    const V3 w_i = load3_at(d, &a.omega->x, sk, 3, kk);
+    const V3 v_w = load3_at(d, wt + wf_velocity, sw, kWallFields, ww);
+    const V3 v_rel = sub3(sub3(load3_at(d, &a.v->x, sk, 3, kk), v_w), cross3(scale3(w_i, lever_i), n));
+    const V iis = Cdt ? props.z : zero;
 
-    // the wall pair's parameters: wall_pairs_[w * n_materials + material]
+    // the wall pair's parameters: wall_pairs_[w * n_materials + material], three at a time
     const auto mk = hn::GatherIndex(d32, a.material, k32);
     const auto pidx32 = hn::Add(hn::Mul(w32, hn::Set(d32, a.n_materials)), mk);
-    const auto pidx = hn::ShiftLeft<3>(hn::PromoteTo(di, pidx32));
-    const Params pp{hn::GatherIndex(d, pt + pf_E, pidx),       hn::GatherIndex(d, pt + pf_G, pidx),
-                    hn::GatherIndex(d, pt + pf_gamma, pidx),   hn::GatherIndex(d, pt + pf_mu, pidx),
-                    hn::GatherIndex(d, pt + pf_mu_roll, pidx), hn::GatherIndex(d, pt + pf_limit, pidx)};
+    int32_t pslot[hn::MaxLanes(d32)];
+    hn::StoreU(pidx32, d32, pslot);
+    const auto pidx = hn::PromoteTo(di, pidx32);
+    static_assert(pf_G == pf_E + 1 && pf_gamma == pf_E + 2 && pf_mu_roll == pf_mu + 1 && pf_limit == pf_mu + 2);
+    const V3 p0 = load3_at(d, pt + pf_E, pslot, kPairFields, pidx);
+    const V3 p1 = load3_at(d, pt + pf_mu, pslot, kPairFields, pidx);
+    const Params pp{p0.x, p0.y, p0.z, p1.x, p1.y, p1.z};
     const V3 xi_in = load_rows3(d, a.xi + r);
-    const LawOut o = evaluate_law<Cdt>(d, n, delta, rad, m_i, lever_i, zero, v_rel, w_i, iis, pp, xi_in, dt);
+    const LawOut o = evaluate_law<Cdt>(d, n, delta, rad, m_i, lever_i, zero, v_rel, w_i, iis, pp, xi_in, dt, touch);
 
     const V3 fo = zero_unless3(touch, o.f), to = zero_unless3(touch, o.t_i), xo = zero_unless3(touch, o.xi);
     store_rows3(d, fo, a.f + r);
@@ -372,8 +446,7 @@ size_t WallRows(const WallKernelRows& a, size_t begin, size_t end, real_t& max_r
     store_rows3(d, select3(touch, sub3(x, scale3(n, lever_i)), load_rows3(d, a.x_c + r)), a.x_c + r);  // x - lever_i n
     hn::StoreU(hn::IfThenElseZero(touch, delta), d, a.overlap + r);
     store_touching(d, touch, a.touching + r);
-    const V ratio = hn::Div(delta, rad);  // r_min = R_i for a wall
-    vmax = hn::Max(vmax, hn::IfThenElseZero(hn::AndNot(hn::IsNaN(ratio), touch), ratio));
+    vmax = raise_ratio(d, vmax, delta, rad, touch);  // r_min = R_i for a wall
   }
   max_ratio = std::max(max_ratio, hn::GetLane(hn::MaxOfLanes(d, vmax)));
   return r;
@@ -463,7 +536,12 @@ std::size_t pair_kernel_simd(SimdPairLaw law, const PairKernelRows& rows, std::s
 bool simd_enabled() {
   static const bool on = [] {
     const char* s = std::getenv("GRANUM_SIMD");
-    return !(s && (std::strcmp(s, "off") == 0 || std::strcmp(s, "0") == 0));
+    if (!s) return true;
+    // avx2 or sse4: no wider instruction set than that, to measure or check the narrower kernels
+    // on a machine that has a wider one (the dispatch reads the chosen target at every call)
+    if (std::strcmp(s, "avx2") == 0) hwy::DisableTargets(HWY_AVX3 | HWY_AVX3_DL);
+    if (std::strcmp(s, "sse4") == 0) hwy::DisableTargets(HWY_AVX3 | HWY_AVX3_DL | HWY_AVX2);
+    return !(std::strcmp(s, "off") == 0 || std::strcmp(s, "0") == 0);
   }();
   return on;
 }

@@ -47,6 +47,9 @@ struct PairKernelRows {
   const real_t* radius = nullptr;
   const real_t* mass = nullptr;
   const real_t* inv_inertia = nullptr;
+  // radius, mass and inv_inertia of each slot side by side, 3 doubles a slot (read like a Vec3
+  // row instead of by three gathers); optional: without it the kernel reads the arrays above
+  const real_t* props = nullptr;
   const int* material = nullptr;
   int n_materials = 1;
   int uniform_pair = -1;               // >= 0: every row's pair is this one (all grains of one material)
@@ -82,6 +85,7 @@ struct WallKernelRows {
   const real_t* radius = nullptr;
   const real_t* mass = nullptr;
   const real_t* inv_inertia = nullptr;
+  const real_t* props = nullptr;  // as PairKernelRows::props
   const int* material = nullptr;
   int n_materials = 1;
   const real_t* wall_table = nullptr;

@@ -290,6 +290,7 @@ class Simulation {
   std::vector<real_t> pair_table_simd_;        // pairs_ as the vector kernel reads them
   std::vector<real_t> wall_pair_table_simd_;   // wall_pairs_ likewise
   std::vector<real_t> wall_table_simd_;        // the walls' shapes and velocities, each step
+  std::vector<real_t> props_simd_;             // per slot R, m, 1/I, each step (PairKernelRows::props)
   int uniform_material_ = -1;                  // the grains' one material at the last rebuild, or -1
   std::unique_ptr<Team> team_;                 // the step's threads, made by prepare()
   // The team's shares of grains, of equal estimated work (rows and contacts per grain), and of
