@@ -92,7 +92,7 @@ Rows random_rows(std::size_t m, std::uint64_t seed, bool uniform) {
     const bool was = rng.uniform(0, 1) < 0.5 || hk > 0;
     s.touching.push_back(was);
     s.f.push_back(was ? Vec3{1, 2, 3} : Vec3{});  // stale values the kernel must overwrite
-    s.t_i.push_back(was ? Vec3{4, 5, 6} : Vec3{});
+    s.t_i.push_back(Vec3{4, 5, 6});               // a buffer: what a previous chunk left
     s.t_j.push_back(was ? Vec3{7, 8, 9} : Vec3{});
   }
   return s;
@@ -110,6 +110,7 @@ void scalar_row(Rows& s, std::size_t r, real_t dt, real_t& ratio, Branches* b = 
   const real_t dist2 = norm2(d);
   const real_t rs = s.radius[i] + s.radius[j];
   if (dist2 >= rs * rs || dist2 == 0) {
+    s.t_i[r] = {};  // what the kernel leaves in a row that does not touch
     if (s.touching[r]) {
       s.touching[r] = 0;
       s.xi[r] = s.f[r] = s.t_i[r] = s.t_j[r] = {};
@@ -171,7 +172,7 @@ sim::PairKernelRows view(Rows& s, const std::vector<real_t>& table, real_t dt, b
 
 template <class Law>
 void check_law(sim::SimdPairLaw law, const char* name) {
-  constexpr std::size_t m = 4001;  // not a multiple of any width: the kernel leaves a tail
+  constexpr std::size_t m = 4001;  // not a multiple of any width: the last vector overlaps
   constexpr real_t dt = 2e-6;
   const std::vector<std::int64_t> targets = hwy::SupportedAndGeneratedTargets();
   ASSERT_FALSE(targets.empty());
@@ -190,16 +191,15 @@ void check_law(sim::SimdPairLaw law, const char* name) {
         sim::PairKernelRows a = view(vec, table, dt, uniform);
         if (with_props) a.props = props.data();
         std::size_t done = sim::pair_kernel_simd(law, a, 0, m, ratio_vec);
-        ASSERT_GT(done, m - 64) << hwy::TargetName(target) << ": the kernel left more than a vector";
+        ASSERT_EQ(done, m) << hwy::TargetName(target) << ": the kernel left rows (its last vector overlaps)";
         for (; done < m; ++done) scalar_row<Law>(vec, done, dt, ratio_vec);
       }
       int differ = 0, touching = 0;
       for (std::size_t r = 0; r < m; ++r) {
         touching += ref.touching[r];
-        // the torque on i is defined for touching rows only (pair_kernel_simd.hpp)
-        const bool eq = same(ref.f[r], vec.f[r]) && (!ref.touching[r] || same(ref.t_i[r], vec.t_i[r])) &&
-                        same(ref.t_j[r], vec.t_j[r]) && same(ref.xi[r], vec.xi[r]) &&
-                        ref.touching[r] == vec.touching[r];
+        // +0 force and torques where a row does not touch (pair_kernel_simd.hpp)
+        const bool eq = same(ref.f[r], vec.f[r]) && same(ref.t_i[r], vec.t_i[r]) && same(ref.t_j[r], vec.t_j[r]) &&
+                        same(ref.xi[r], vec.xi[r]) && ref.touching[r] == vec.touching[r];
         if (!eq && differ++ < 3)
           ADD_FAILURE() << name << " on " << hwy::TargetName(target) << ": row " << r << " differs: f " << ref.f[r].x
                         << " vs " << vec.f[r].x << ", xi " << ref.xi[r].x << " vs " << vec.xi[r].x;

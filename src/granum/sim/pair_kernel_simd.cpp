@@ -77,11 +77,26 @@ HWY_INLINE V3 load_rows3(const D d, const Vec3* rows) {
   return v;
 }
 HWY_INLINE void store_rows3(const D d, const V3 v, Vec3* rows) { hn::StoreInterleaved3(v.x, v.y, v.z, d, &rows->x); }
-// The rows' touching flags, one byte a row.
-HWY_INLINE void store_touching(const D d, hn::Mask<D> touch, uint8_t* flags) {
+// The rows' touching flags, one byte a row, from lane `keep` on.
+HWY_INLINE void store_touching(const D d, hn::Mask<D> touch, uint8_t* flags, size_t keep) {
   uint8_t bits[8] = {};
   hn::StoreMaskBits(d, touch, bits);
-  for (size_t k = 0; k < hn::Lanes(d); ++k) flags[k] = static_cast<uint8_t>((bits[k / 8] >> (k % 8)) & 1);
+  for (size_t k = keep; k < hn::Lanes(d); ++k) flags[k] = static_cast<uint8_t>((bits[k / 8] >> (k % 8)) & 1);
+}
+// The last vector of a block overlaps the one before it when the rows are not a whole number of
+// vectors: its first `keep` lanes are rows already done this step, whose results (already stored)
+// are kept; the other lanes are stored. keep = 0 everywhere else.
+HWY_INLINE void put_rows3(const D d, size_t keep, V3 v, Vec3* rows) {
+  if (keep) {
+    const auto old = hn::FirstN(d, keep);
+    const V3 was = load_rows3(d, rows);
+    v = {hn::IfThenElse(old, was.x, v.x), hn::IfThenElse(old, was.y, v.y), hn::IfThenElse(old, was.z, v.z)};
+  }
+  store_rows3(d, v, rows);
+}
+HWY_INLINE void put_row(const D d, size_t keep, V v, real_t* rows) {
+  if (keep) v = hn::IfThenElse(hn::FirstN(d, keep), hn::LoadU(d, rows), v);
+  hn::StoreU(v, d, rows);
 }
 HWY_INLINE V3 sub3(V3 a, V3 b) { return {hn::Sub(a.x, b.x), hn::Sub(a.y, b.y), hn::Sub(a.z, b.z)}; }
 HWY_INLINE V3 add3(V3 a, V3 b) { return {hn::Add(a.x, b.x), hn::Add(a.y, b.y), hn::Add(a.z, b.z)}; }
@@ -235,7 +250,14 @@ size_t PairRows(const PairKernelRows& a, size_t begin, size_t end, real_t& max_r
   const real_t* pt = a.pair_table;
   const real_t* pt1 = pt + (a.uniform_pair > 0 ? a.uniform_pair * kPairFields : 0);
   size_t r = begin;
-  for (; r + N <= end; r += N) {
+  // Whole vectors, and a last one that overlaps its predecessor (put_rows3) where the block holds at
+  // least a vector: no row is left to the scalar loop then.
+  for (size_t keep = 0; r < end; r += N) {
+    if (r + N > end) {
+      if (end - begin < N) break;
+      keep = r + N - end;
+      r = end - N;
+    }
     const auto i32 = hn::LoadU(d32, a.i + (r - a.chunk_first));
     const auto j32 = hn::LoadU(d32, a.j + r);
     const auto ii = hn::PromoteTo(di, i32);
@@ -265,8 +287,10 @@ size_t PairRows(const PairKernelRows& a, size_t begin, size_t end, real_t& max_r
     const V rs = hn::Add(r_i, r_j);
     const M touch = hn::Not(hn::Or(hn::Ge(dist2, hn::Mul(rs, rs)), hn::Eq(dist2, zero)));
     if (hn::AllFalse(d, touch)) {
-      // As the scalar loop: a row that stopped touching is cleared; the others hold zeros.
-      for (size_t k = 0; k < N; ++k) {
+      // As the scalar loop: a row that stopped touching is cleared; the others hold zeros; the
+      // torques on i are +0, as in every row that does not touch.
+      put_rows3(d, keep, V3{zero, zero, zero}, a.t_i + (r - a.chunk_first));
+      for (size_t k = keep; k < N; ++k) {
         if (!a.touching[r + k]) continue;
         a.touching[r + k] = 0;
         a.xi[r + k] = {};
@@ -328,11 +352,11 @@ size_t PairRows(const PairKernelRows& a, size_t begin, size_t end, real_t& max_r
     // Stores: touching rows get the results, the others zeros (what the scalar loop leaves).
     const V3 fo = zero_unless3(touch, f), tio = zero_unless3(touch, t_i), tjo = zero_unless3(touch, t_j);
     const V3 xo = zero_unless3(touch, xi);
-    store_rows3(d, fo, a.f + r);
-    store_rows3(d, tio, a.t_i + (r - a.chunk_first));
-    store_rows3(d, tjo, a.t_j + r);
-    store_rows3(d, xo, a.xi + r);
-    store_touching(d, touch, a.touching + r);
+    put_rows3(d, keep, fo, a.f + r);
+    put_rows3(d, keep, tio, a.t_i + (r - a.chunk_first));
+    put_rows3(d, keep, tjo, a.t_j + r);
+    put_rows3(d, keep, xo, a.xi + r);
+    store_touching(d, touch, a.touching + r, keep);
 
     // raise_overlap_ratio (contact_forces.cpp): the maximum of delta / min(R_i, R_j) over the
     // touching rows; a NaN ratio leaves it unchanged there too.
@@ -360,7 +384,12 @@ size_t WallRows(const WallKernelRows& a, size_t begin, size_t end, real_t& max_r
   const real_t* wt = a.wall_table;
   const real_t* pt = a.pair_table;
   size_t r = begin;
-  for (; r + N <= end; r += N) {
+  for (size_t keep = 0; r < end; r += N) {  // as PairRows: the last vector may overlap
+    if (r + N > end) {
+      if (end - begin < N) break;
+      keep = r + N - end;
+      r = end - N;
+    }
     const auto k32 = hn::LoadU(d32, a.p + r);
     const auto w32 = hn::LoadU(d32, a.w + r);
     const auto kk = hn::PromoteTo(di, k32);
@@ -369,7 +398,7 @@ size_t WallRows(const WallKernelRows& a, size_t begin, size_t end, real_t& max_r
     const V kind = hn::GatherIndex(d, wt + wf_kind, wrow);
     const auto is_plane = hn::Eq(kind, hn::Set(d, static_cast<real_t>(walls::WallKind::plane)));
     const auto is_cyl = hn::Eq(kind, hn::Set(d, static_cast<real_t>(walls::WallKind::cylinder)));
-    if (!hn::AllTrue(d, hn::Or(is_plane, is_cyl))) return r;
+    if (!hn::AllTrue(d, hn::Or(is_plane, is_cyl))) return r + keep;
 
     // Wall::gap
     const index_t* sk = a.p + r;
@@ -406,7 +435,7 @@ size_t WallRows(const WallKernelRows& a, size_t begin, size_t end, real_t& max_r
     }
     const M touch = hn::Not(hn::Or(hn::Ge(gap, zero), hn::Eq(dot3(n, n), zero)));
     if (hn::AllFalse(d, touch)) {
-      for (size_t k = 0; k < N; ++k) {  // as the scalar loop (x_c is left as it was)
+      for (size_t k = keep; k < N; ++k) {  // as the scalar loop (x_c is left as it was)
         if (!a.touching[r + k]) continue;
         a.touching[r + k] = 0;
         a.xi[r + k] = {};
@@ -440,12 +469,13 @@ size_t WallRows(const WallKernelRows& a, size_t begin, size_t end, real_t& max_r
     const LawOut o = evaluate_law<Cdt>(d, n, delta, rad, m_i, lever_i, zero, v_rel, w_i, iis, pp, xi_in, dt, touch);
 
     const V3 fo = zero_unless3(touch, o.f), to = zero_unless3(touch, o.t_i), xo = zero_unless3(touch, o.xi);
-    store_rows3(d, fo, a.f + r);
-    store_rows3(d, to, a.t + r);
-    store_rows3(d, xo, a.xi + r);
-    store_rows3(d, select3(touch, sub3(x, scale3(n, lever_i)), load_rows3(d, a.x_c + r)), a.x_c + r);  // x - lever_i n
-    hn::StoreU(hn::IfThenElseZero(touch, delta), d, a.overlap + r);
-    store_touching(d, touch, a.touching + r);
+    put_rows3(d, keep, fo, a.f + r);
+    put_rows3(d, keep, to, a.t + r);
+    put_rows3(d, keep, xo, a.xi + r);
+    put_rows3(d, keep, select3(touch, sub3(x, scale3(n, lever_i)), load_rows3(d, a.x_c + r)),
+              a.x_c + r);  // x - lever_i n
+    put_row(d, keep, hn::IfThenElseZero(touch, delta), a.overlap + r);
+    store_touching(d, touch, a.touching + r, keep);
     vmax = raise_ratio(d, vmax, delta, rad, touch);  // r_min = R_i for a wall
   }
   max_ratio = std::max(max_ratio, hn::GetLane(hn::MaxOfLanes(d, vmax)));

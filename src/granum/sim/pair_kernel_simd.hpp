@@ -8,8 +8,7 @@
 // root round the same in a vector lane as in a scalar register, so every width gives the scalar
 // result bit for bit. The scalar branches become masks: both sides are computed and the row's
 // side is selected, except that a side no lane of the vector takes is skipped. Rows that do not
-// touch get exactly what the scalar loop leaves in them (zero force, torque on j and history; the
-// torque on i, a buffer the caller sums at once, is defined for touching rows only).
+// touch get exactly what the scalar loop leaves in them: +0 force, torques and history.
 //
 // Laws with a vector kernel: hertz normal, any damping (it only sets gamma), mindlin tangential,
 // cdt or no rolling: the `hertz_mindlin` preset and its variants. Other laws run the scalar loop.
@@ -36,7 +35,7 @@ std::vector<real_t> simd_pair_table(const std::vector<state::PairParams>& pairs)
 
 struct PairKernelRows {
   // Rows r of a chunk starting at row chunk_first: their first slots i[r - chunk_first] and the
-  // torques on i, t_i[r - chunk_first] (written for touching rows only), are buffers of the chunk;
+  // torques on i, t_i[r - chunk_first] (+0 for rows that do not touch), are buffers of the chunk;
   // the other arrays are indexed by r.
   const index_t* i = nullptr;
   std::size_t chunk_first = 0;
@@ -63,9 +62,10 @@ struct PairKernelRows {
   Domain dom;
 };
 
-// Evaluates rows [begin, end) in whole vectors and returns the first row it left (fewer than one
-// vector remain: the caller evaluates them with the scalar row). max_ratio is raised to the
-// largest delta / min(R_i, R_j) of the touching rows done.
+// Evaluates rows [begin, end) a vector at a time, the last vector overlapping the one before it
+// where the rows are not a whole number of vectors, and returns end, or begin if the block is
+// shorter than a vector (the caller then evaluates it with the scalar row). max_ratio is raised to
+// the largest delta / min(R_i, R_j) of the touching rows done.
 std::size_t pair_kernel_simd(SimdPairLaw law, const PairKernelRows& rows, std::size_t begin, std::size_t end,
                              real_t& max_ratio);
 
@@ -99,9 +99,9 @@ struct WallKernelRows {
   real_t dt = 0;
 };
 
-// Rows [begin, end) in whole vectors; returns the first row it left: fewer than a vector remain,
-// or that vector has a disk or sphere wall (the caller evaluates some rows with the scalar row and
-// calls again).
+// Rows [begin, end) as pair_kernel_simd; returns the first row it left: end, or the first row of a
+// vector with a disk or sphere wall, or begin if fewer than a vector remain (the caller evaluates
+// some rows with the scalar row and calls again).
 std::size_t wall_kernel_simd(SimdPairLaw law, const WallKernelRows& rows, std::size_t begin, std::size_t end,
                              real_t& max_ratio);
 
