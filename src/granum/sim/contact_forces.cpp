@@ -340,6 +340,7 @@ void Simulation::pair_forces() {
       const real_t dist2 = norm2(d);
       const real_t rs = p_.radius[i] + p_.radius[j];
       if (dist2 >= rs * rs || dist2 == 0) {
+        t_i = {};  // as the vector kernel leaves it
         if (pc_.touching[r]) {
           pc_.touching[r] = 0;
           pc_.hist.set_as<Law::keeps_roll, Law::keeps_state>(r, {});
@@ -499,7 +500,7 @@ void Simulation::wall_forces() {
     rows.radius = p_.radius.data();
     rows.mass = p_.mass.data();
     rows.inv_inertia = p_.inv_inertia.data();
-    // pair_forces() fills the props in every step and compute_forces() before it calls this
+    // filled by pair_forces(), which runs just before this in step() and compute_forces()
     rows.props = props_simd_.size() == 3 * p_.size() ? props_simd_.data() : nullptr;
     rows.material = p_.material.data();
     rows.n_materials = static_cast<int>(nm);

@@ -37,8 +37,8 @@ HWY_INLINE V3 gather3(const D d, const real_t* p, hn::Vec<DI> idx) {
 
 // The three doubles at p + stride * slot[k] for the N lanes k, slot[] the lanes' indices in memory:
 // with AVX-512 eight masked 256-bit loads and a transpose (11 shuffles), with AVX2 four 128-bit and
-// four 64-bit loads and 7 shuffles: about half the time of three gathers (the contact kernel 20 %
-// faster, bench/README.md); on other targets the gathers. The same values either way.
+// four 64-bit loads and 7 shuffles: about half the time of three gathers (bench/README.md); on
+// other targets the gathers. The same values either way.
 HWY_INLINE V3 load3_at(const D d, const real_t* p, const int32_t* slot, size_t stride, hn::Vec<DI> idx) {
 #if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
   (void)d;
@@ -209,7 +209,7 @@ HWY_INLINE LawOut evaluate_law(const D d, const V3 n, const V delta, const V r_e
     const M cap = hn::Gt(hn::Mul(hn::Mul(m, iis), dt), wn);
     const M rolls = hn::AndNot(hn::Or(hn::Eq(w2, zero), hn::Eq(mu_roll, zero)), touch);
     // A side that no touching, rolling lane takes is not formed (its division is skipped): the
-    // others lanes' torques are zeroed here or at the store.
+    // other lanes' torques are zeroed here or at the store.
     if (hn::AllFalse(d, hn::AndNot(cap, rolls))) {  // every such lane at the cap
       m_r = zero_unless3(rolls, scale3(w, hn::Div(hn::Set(d, -1.0), hn::Mul(iis, dt))));
     } else if (hn::AllFalse(d, hn::And(cap, rolls))) {  // none at the cap
