@@ -190,9 +190,8 @@ void check_law(sim::SimdPairLaw law, const char* name) {
         for (std::size_t r = 0; r < m; ++r) scalar_row<Law>(ref, r, dt, ratio_ref, step == 2 ? &br : nullptr);
         sim::PairKernelRows a = view(vec, table, dt, uniform);
         if (with_props) a.props = props.data();
-        std::size_t done = sim::pair_kernel_simd(law, a, 0, m, ratio_vec);
+        const std::size_t done = sim::pair_kernel_simd(law, a, 0, m, ratio_vec);
         ASSERT_EQ(done, m) << hwy::TargetName(target) << ": the kernel left rows (its last vector overlaps)";
-        for (; done < m; ++done) scalar_row<Law>(vec, done, dt, ratio_vec);
       }
       int differ = 0, touching = 0;
       for (std::size_t r = 0; r < m; ++r) {

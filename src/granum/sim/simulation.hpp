@@ -37,9 +37,11 @@ struct SimulationConfig {
   int reorder_every = 20;        // sort the store by cell every this many rebuilds (0: never)
   // With fewer grains the step's loops run on the calling thread alone. Handing a loop to the team
   // (core/team.hpp) costs about a microsecond, but on a small case the data a thread must read
-  // from the other core's cache costs more than its half of the work saves: on the project's
-  // 2-core machine a second thread made the 500-grain demo 1.3-1.5x slower and the 2,951-grain
-  // Sample 2 1.1-1.3x faster (bench/README.md). Tests of thread-count independence set 0.
+  // from the other core's cache can cost more than its half of the work saves: on the 2-core
+  // machine of 2026-12-17 a second thread made the 500-grain demo 1.3-1.5x slower; on that of
+  // 2026-12-25, with the faster kernels and spinning workers, 1.43x faster with this at 100
+  // (bench/README.md). Kept until a lower value is measured on more machines and under
+  // ctest -j2. Tests of thread-count independence set 0.
   std::size_t parallel_min = 2048;
   // The vector kernels: pair and wall rows where the law has one (sim/pair_kernel_simd.hpp) and
   // the first half step (drift_kernel_simd.hpp); bitwise the results of the scalar loops, which
