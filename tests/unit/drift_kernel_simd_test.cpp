@@ -4,11 +4,14 @@
 // taken by some and not by others: grains that do not spin (q kept), slow spins (rotate_by's
 // series), fast spins (its trigonometric branch: the vector falls back to rotate_by), grains
 // leaving the box through the low and the high periodic face, displacements across the seam;
-// the positions at the rebuild as doubles and as floats about a reference point.
+// the positions at the rebuild as doubles and as floats about a reference point. The closing half
+// kick of Simulation::gather likewise, with a grain made non-finite in some runs.
 #include <gtest/gtest.h>
 
 #include <hwy/targets.h>
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 #include "granum/core/rng.hpp"
@@ -137,6 +140,66 @@ TEST_P(DriftKernelSimd, IsBitwiseTheScalarLoopOnEveryTarget) {
         "[simd] first half on %s (%s positions at the rebuild): %zu grains, %d wrapped, bitwise equal to "
         "the scalar loop\n",
         hwy::TargetName(target), as_float ? "float" : "double", n, wrapped);
+  }
+  hwy::SetSupportedTargetsForTest(0);
+}
+
+// Simulation::gather's half kick for one grain.
+void scalar_kick(Grains& g, std::size_t k, real_t dt, real_t& vmax2, int& bad) {
+  const real_t h = 0.5 * dt;
+  g.v[k] += (h * g.inv_m[k]) * g.f[k];
+  g.w[k] += (h * g.inv_i[k]) * g.t[k];
+  vmax2 = std::max(vmax2, norm2(g.v[k]));
+  bad |= !(isfinite(g.x[k]) && isfinite(g.v[k]) && isfinite(g.w[k]));
+}
+
+TEST(KickKernelSimd, IsBitwiseTheScalarLoopOnEveryTarget) {
+  constexpr std::size_t n = 1001;
+  constexpr real_t dt = 1e-6;
+  const real_t inf = std::numeric_limits<real_t>::infinity(), nan = std::numeric_limits<real_t>::quiet_NaN();
+  // 0: all finite; then one grain (in a whole vector, or among the scalar rest) with a NaN force,
+  // an infinite position, a NaN angular velocity
+  for (int bad_case = 0; bad_case < 4; ++bad_case) {
+    for (std::int64_t target : hwy::SupportedAndGeneratedTargets()) {
+      hwy::SetSupportedTargetsForTest(target);
+      Grains ref = random_grains(n), vec = random_grains(n);
+      for (Grains* g : {&ref, &vec}) {
+        if (bad_case == 1) g->f[17].y = nan;     // |v|^2 NaN: left out of the maximum, flagged
+        if (bad_case == 2) g->x[n - 2].z = inf;  // in the scalar rest
+        if (bad_case == 3) g->w[500].x = nan;
+        g->v[333] = {3, -4, 12};  // the fastest grain by far: |v| = 13 m/s, the others below 3
+      }
+      real_t m_ref = 0, m_vec = 0;
+      int bad_ref = 0, bad_vec = 0;
+      for (std::size_t k = 0; k < n; ++k) scalar_kick(ref, k, dt, m_ref, bad_ref);
+      sim::KickRows a;
+      a.v = vec.v.data();
+      a.omega = vec.w.data();
+      a.x = vec.x.data();
+      a.force = vec.f.data();
+      a.torque = vec.t.data();
+      a.inv_mass = vec.inv_m.data();
+      a.inv_inertia = vec.inv_i.data();
+      a.dt = dt;
+      std::size_t k = sim::kick_kernel_simd(a, 0, n, m_vec, bad_vec);
+      ASSERT_GT(k, n - 64) << hwy::TargetName(target);
+      for (; k < n; ++k) scalar_kick(vec, k, dt, m_vec, bad_vec);
+      int differ = 0;
+      for (std::size_t q = 0; q < n; ++q)
+        differ += std::memcmp(&ref.v[q], &vec.v[q], sizeof(Vec3)) != 0 ||
+                  std::memcmp(&ref.w[q], &vec.w[q], sizeof(Vec3)) != 0;
+      EXPECT_EQ(differ, 0) << differ << " of " << n << " grains differ on " << hwy::TargetName(target);
+      EXPECT_EQ(std::memcmp(&m_ref, &m_vec, sizeof(real_t)), 0) << hwy::TargetName(target);
+      // the largest |v|^2 of the grains with one, grain 333's (13 m/s before a kick of at most 0.5 m/s)
+      real_t top = 0;
+      for (std::size_t q = 0; q < n; ++q)
+        if (!std::isnan(norm2(vec.v[q]))) top = std::max(top, norm2(vec.v[q]));
+      EXPECT_EQ(m_vec, top) << hwy::TargetName(target);
+      EXPECT_EQ(m_vec, norm2(vec.v[333]));
+      EXPECT_GT(m_vec, 12.5 * 12.5);
+      EXPECT_EQ(bad_vec, bad_case != 0) << hwy::TargetName(target) << " case " << bad_case;
+      EXPECT_EQ(bad_ref, bad_vec);
+    }
   }
   hwy::SetSupportedTargetsForTest(0);
 }

@@ -11,6 +11,7 @@
 #endif
 
 #include "granum/integrate/velocity_verlet.hpp"
+#include "granum/sim/drift_kernel_simd.hpp"
 #include "granum/sim/pair_kernel_simd.hpp"
 #include "granum/sim/simulation.hpp"
 
@@ -547,13 +548,14 @@ void Simulation::wall_forces() {
   }
 }
 
-// kick: also the closing half kick of the step (second_half), in the same pass over the grains,
-// so that F and T are used while in registers instead of being read back in a second loop.
+// kick: also the closing half kick of the step (second_half), in the same pass over the grains, a
+// block of them at a time, so that F and T are read back from the cache; the kick runs a vector of
+// grains at a time where the kernels do (drift_kernel_simd.hpp).
 void Simulation::gather(bool kick) {
   const std::size_t n = p_.n_owned();
   const real_t alpha = cfg_.local_damping;
   const real_t h = 0.5 * cfg_.dt;
-  auto grain = [&](std::size_t k, real_t & vmax2, int& bad) __attribute__((always_inline)) {
+  auto grain = [&](std::size_t k) __attribute__((always_inline)) {
     // gravity and the rows where k is first, summed by pair_forces(); then its rows as second grain
     Vec3 f = p_.force[k], t = p_.torque[k];
     int c = p_.contacts[k];
@@ -593,22 +595,42 @@ void Simulation::gather(bool kick) {
     p_.force[k] = f;
     p_.torque[k] = t;
     p_.contacts[k] = c;
-    if (kick) {  // second_half(), per grain
-      p_.v[k] += (h * p_.inv_mass[k]) * f;
-      p_.omega[k] += (h * p_.inv_inertia[k]) * t;
-      vmax2 = std::max(vmax2, norm2(p_.v[k]));
-      bad |= !(isfinite(p_.x[k]) && isfinite(p_.v[k]) && isfinite(p_.omega[k]));
-    }
   };
+  // second_half(), per grain
+  auto half_kick = [&](std::size_t k, real_t & vmax2, int& bad) __attribute__((always_inline)) {
+    p_.v[k] += (h * p_.inv_mass[k]) * p_.force[k];
+    p_.omega[k] += (h * p_.inv_inertia[k]) * p_.torque[k];
+    vmax2 = std::max(vmax2, norm2(p_.v[k]));
+    bad |= !(isfinite(p_.x[k]) && isfinite(p_.v[k]) && isfinite(p_.omega[k]));
+  };
+  KickRows rows;
+  const bool vec = kick && cfg_.simd && simd_enabled();
+  if (vec) {
+    rows.v = p_.v.data();
+    rows.omega = p_.omega.data();
+    rows.x = p_.x.data();
+    rows.force = p_.force.data();
+    rows.torque = p_.torque.data();
+    rows.inv_mass = p_.inv_mass.data();
+    rows.inv_inertia = p_.inv_inertia.data();
+    rows.dt = cfg_.dt;
+  }
   struct Checks {
     real_t vmax2;  // largest |v|^2 after the kick [m^2/s^2]
     int bad;       // a non-finite position or velocity
   };
+  constexpr std::size_t kBlock = 256;  // grains whose F and T wait in the cache for the kick (12 KB)
   const Checks checks = team_->reduce<Checks>(
       n, grain_at_, loop_min(), Checks{0, 0},
       [&](std::size_t lo, std::size_t hi) {
         Checks c{0, 0};
-        for (std::size_t k = lo; k < hi; ++k) grain(k, c.vmax2, c.bad);
+        for (std::size_t b = lo; b < hi; b += kBlock) {
+          const std::size_t e = std::min(hi, b + kBlock);
+          for (std::size_t k = b; k < e; ++k) grain(k);
+          if (!kick) continue;
+          std::size_t k = vec ? kick_kernel_simd(rows, b, e, c.vmax2, c.bad) : b;
+          for (; k < e; ++k) half_kick(k, c.vmax2, c.bad);
+        }
         return c;
       },
       [](Checks a, Checks b) {

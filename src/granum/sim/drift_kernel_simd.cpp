@@ -1,6 +1,6 @@
-// The vectorised first half of the step (drift_kernel_simd.hpp). Each block names the scalar
-// code it mirrors; keep the operations and their order identical to it
-// (tests/unit/drift_kernel_simd_test.cpp checks every width against the scalar loop).
+// The vectorised half steps (drift_kernel_simd.hpp): the first half and the closing half kick. Each block names the
+// scalar code it mirrors; keep the operations and their order identical to it (tests/unit/drift_kernel_simd_test.cpp
+// checks every width against the scalar loop).
 #include <algorithm>
 
 #include "granum/sim/drift_kernel_simd.hpp"
@@ -27,6 +27,18 @@ namespace hn = hwy::HWY_NAMESPACE;
 using D = hn::ScalableTag<double>;
 using V = hn::Vec<D>;
 
+// A half kick of the rows r .. r + N - 1: w += s g per lane (v by (h / m) F, omega by (h / I) T,
+// integrate/velocity_verlet.hpp); w is stored and left in wx, wy, wz.
+HWY_INLINE void kick_rows(const D d, Vec3* w, const Vec3* g, V s, V& wx, V& wy, V& wz) {
+  V gx, gy, gz;
+  hn::LoadInterleaved3(d, &w->x, wx, wy, wz);
+  hn::LoadInterleaved3(d, &g->x, gx, gy, gz);
+  wx = hn::Add(wx, hn::Mul(gx, s));
+  wy = hn::Add(wy, hn::Mul(gy, s));
+  wz = hn::Add(wz, hn::Mul(gz, s));
+  hn::StoreInterleaved3(wx, wy, wz, d, &w->x);
+}
+
 size_t DriftRowsImpl(const DriftRows& a, size_t begin, size_t end, real_t* maxd2_out) {
   const D d;
   const size_t N = hn::Lanes(d);
@@ -49,19 +61,9 @@ size_t DriftRowsImpl(const DriftRows& a, size_t begin, size_t end, real_t* maxd2
     // v += (h / m) F, omega += (h / I) T, x += dt v
     const V sm = hn::Mul(hn::Set(d, h_), hn::LoadU(d, a.inv_mass + r));
     const V si = hn::Mul(hn::Set(d, h_), hn::LoadU(d, a.inv_inertia + r));
-    V vx, vy, vz, wx, wy, wz, fx, fy, fz, tx, ty, tz, xx[3];
-    hn::LoadInterleaved3(d, &a.v[r].x, vx, vy, vz);
-    hn::LoadInterleaved3(d, &a.force[r].x, fx, fy, fz);
-    vx = hn::Add(vx, hn::Mul(fx, sm));
-    vy = hn::Add(vy, hn::Mul(fy, sm));
-    vz = hn::Add(vz, hn::Mul(fz, sm));
-    hn::StoreInterleaved3(vx, vy, vz, d, &a.v[r].x);
-    hn::LoadInterleaved3(d, &a.omega[r].x, wx, wy, wz);
-    hn::LoadInterleaved3(d, &a.torque[r].x, tx, ty, tz);
-    wx = hn::Add(wx, hn::Mul(tx, si));
-    wy = hn::Add(wy, hn::Mul(ty, si));
-    wz = hn::Add(wz, hn::Mul(tz, si));
-    hn::StoreInterleaved3(wx, wy, wz, d, &a.omega[r].x);
+    V vx, vy, vz, wx, wy, wz, xx[3];
+    kick_rows(d, a.v + r, a.force + r, sm, vx, vy, vz);
+    kick_rows(d, a.omega + r, a.torque + r, si, wx, wy, wz);
     hn::LoadInterleaved3(d, &a.x[r].x, xx[0], xx[1], xx[2]);
     xx[0] = hn::Add(xx[0], hn::Mul(vx, dt));
     xx[1] = hn::Add(xx[1], hn::Mul(vy, dt));
@@ -133,6 +135,31 @@ size_t DriftRowsImpl(const DriftRows& a, size_t begin, size_t end, real_t* maxd2
   return r;
 }
 
+// The half kick of Simulation::gather(true) per grain, and its blow-up inputs: std::max(vmax2,
+// norm2(v)) and !(isfinite(x) && isfinite(v) && isfinite(omega)).
+size_t KickRowsImpl(const KickRows& a, size_t begin, size_t end, real_t* vmax2_out, int* bad_out) {
+  const D d;
+  const size_t N = hn::Lanes(d);
+  const V h = hn::Set(d, 0.5 * a.dt);
+  V vmax = hn::Set(d, *vmax2_out);
+  auto finite = hn::Not(hn::FirstN(d, 0));
+  size_t r = begin;
+  for (; r + N <= end; r += N) {
+    const V sm = hn::Mul(h, hn::LoadU(d, a.inv_mass + r));
+    const V si = hn::Mul(h, hn::LoadU(d, a.inv_inertia + r));
+    V vx, vy, vz, wx, wy, wz, xx, xy, xz;
+    kick_rows(d, a.v + r, a.force + r, sm, vx, vy, vz);
+    kick_rows(d, a.omega + r, a.torque + r, si, wx, wy, wz);
+    const V v2 = hn::Add(hn::Add(hn::Mul(vx, vx), hn::Mul(vy, vy)), hn::Mul(vz, vz));
+    vmax = hn::IfThenElse(hn::Lt(vmax, v2), v2, vmax);  // std::max(vmax, v2)
+    hn::LoadInterleaved3(d, &a.x[r].x, xx, xy, xz);
+    for (const V c : {xx, xy, xz, vx, vy, vz, wx, wy, wz}) finite = hn::And(finite, hn::IsFinite(c));
+  }
+  *vmax2_out = hn::GetLane(hn::MaxOfLanes(d, vmax));  // no NaN in vmax: max is exact in any order
+  if (!hn::AllTrue(d, finite)) *bad_out = 1;
+  return r;
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace granum::sim
 HWY_AFTER_NAMESPACE();
@@ -141,6 +168,7 @@ HWY_AFTER_NAMESPACE();
 namespace granum::sim {
 
 HWY_EXPORT(DriftRowsImpl);
+HWY_EXPORT(KickRowsImpl);
 
 void rotate_scalar(Quat* q, const Vec3* omega, std::size_t count, real_t dt) {
   for (std::size_t k = 0; k < count; ++k) q[k] = rotate_by(q[k], omega[k], dt);
@@ -148,6 +176,10 @@ void rotate_scalar(Quat* q, const Vec3* omega, std::size_t count, real_t dt) {
 
 std::size_t drift_kernel_simd(const DriftRows& rows, std::size_t begin, std::size_t end, real_t& maxd2) {
   return HWY_DYNAMIC_DISPATCH(DriftRowsImpl)(rows, begin, end, &maxd2);
+}
+
+std::size_t kick_kernel_simd(const KickRows& rows, std::size_t begin, std::size_t end, real_t& vmax2, int& bad) {
+  return HWY_DYNAMIC_DISPATCH(KickRowsImpl)(rows, begin, end, &vmax2, &bad);
 }
 
 }  // namespace granum::sim
