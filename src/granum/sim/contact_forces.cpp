@@ -537,14 +537,36 @@ void Simulation::wall_forces() {
     w.torque = {};
     w.contacts = 0;
   }
-  for (std::int32_t ref : wc_.by_wall_id) {
-    const auto r = static_cast<std::size_t>(ref);
-    if (!wc_.touching[r]) continue;
-    auto& w = walls_[static_cast<std::size_t>(wc_.w[r])];
-    const Vec3 xk = p_.x[static_cast<std::size_t>(wc_.p[r])];
-    w.force -= wc_.f[r];
-    w.torque -= cross(xk - w.point, wc_.f[r]) + wc_.t[r];
-    ++w.contacts;
+  // Each wall's rows are a run of by_wall_id, summed in registers: F -= f, T -= (x - point) x f + t,
+  // component by component as the Vec3 operators do. (Through the wall's fields and a copy of x,
+  // GCC 12 spilled x to the stack and reloaded it wider than it stored it: a failed store
+  // forwarding on every row, a third of this loop's time in the demo.)
+  const std::size_t nr = wc_.by_wall_id.size();
+  for (std::size_t s = 0; s < nr;) {
+    const int wi = wc_.w[static_cast<std::size_t>(wc_.by_wall_id[s])];
+    const Vec3 pt = walls_[static_cast<std::size_t>(wi)].point;
+    real_t fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
+    int c = 0;
+    for (; s < nr; ++s) {
+      const auto r = static_cast<std::size_t>(wc_.by_wall_id[s]);
+      if (wc_.w[r] != wi) break;
+      if (!wc_.touching[r]) continue;
+      const Vec3& x = p_.x[static_cast<std::size_t>(wc_.p[r])];
+      const Vec3& f = wc_.f[r];
+      const Vec3& t = wc_.t[r];
+      const real_t ax = x.x - pt.x, ay = x.y - pt.y, az = x.z - pt.z;
+      fx -= f.x;
+      fy -= f.y;
+      fz -= f.z;
+      tx -= (ay * f.z - az * f.y) + t.x;
+      ty -= (az * f.x - ax * f.z) + t.y;
+      tz -= (ax * f.y - ay * f.x) + t.z;
+      ++c;
+    }
+    auto& w = walls_[static_cast<std::size_t>(wi)];
+    w.force = {fx, fy, fz};
+    w.torque = {tx, ty, tz};
+    w.contacts = c;
   }
 }
 
