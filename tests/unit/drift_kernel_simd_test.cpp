@@ -3,7 +3,8 @@
 // runs. The grains are random and drawn so that every branch the kernel turns into a mask is
 // taken by some and not by others: grains that do not spin (q kept), slow spins (rotate_by's
 // series), fast spins (its trigonometric branch: the vector falls back to rotate_by), grains
-// leaving the box through the low and the high periodic face, displacements across the seam;
+// leaving the box through the low and the high periodic face, displacements across the seam,
+// orientations off the unit sphere (rotate_by's square-root renormalisation);
 // the positions at the rebuild as doubles and as floats about a reference point. The closing half
 // kick of Simulation::gather likewise, with a grain made non-finite in some runs.
 #include <gtest/gtest.h>
@@ -54,7 +55,8 @@ Grains random_grains(std::size_t n) {
     g.t.push_back(kind == 4 ? Vec3{} : Vec3{rng.uniform(-1e-4, 1e-4), rng.uniform(-1e-4, 1e-4), 0});
     Quat q{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
     const real_t qn = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
-    g.q.push_back({q.w / qn, q.x / qn, q.y / qn, q.z / qn});
+    const real_t scale = kind == 6 ? 1.001 / qn : 1 / qn;  // off the unit sphere: the square-root renormalisation
+    g.q.push_back({q.w * scale, q.x * scale, q.y * scale, q.z * scale});
     g.inv_m.push_back(1.0 / rng.uniform(1e-6, 1e-5));
     g.inv_i.push_back(1.0 / rng.uniform(1e-13, 1e-12));
   }

@@ -91,8 +91,12 @@ size_t DriftRowsImpl(const DriftRows& a, size_t begin, size_t end, real_t* maxd2
         V oz = hn::Add(hn::Sub(hn::Add(hn::Mul(rw, qz), hn::Mul(rx, qy)), hn::Mul(ry, qx)), hn::Mul(rz, qw));
         const V n2 = hn::Add(hn::Add(hn::Add(hn::Mul(ow, ow), hn::Mul(ox, ox)), hn::Mul(oy, oy)), hn::Mul(oz, oz));
         const V e = hn::Sub(n2, one);
-        const V inv = hn::IfThenElse(hn::Lt(hn::Abs(e), hn::Set(d, 1e-9)), hn::Sub(one, hn::Mul(half, e)),
-                                     hn::Div(one, hn::Sqrt(n2)));
+        // the square root and division only where a lane needs them (almost never: they cost as
+        // much as the rest of the rotation)
+        const auto near_unit = hn::Lt(hn::Abs(e), hn::Set(d, 1e-9));
+        const V series_inv = hn::Sub(one, hn::Mul(half, e));
+        const V inv = hn::AllTrue(d, near_unit) ? series_inv
+                                                : hn::IfThenElse(near_unit, series_inv, hn::Div(one, hn::Sqrt(n2)));
         ow = hn::IfThenElse(still, qw, hn::Mul(ow, inv));
         ox = hn::IfThenElse(still, qx, hn::Mul(ox, inv));
         oy = hn::IfThenElse(still, qy, hn::Mul(oy, inv));
