@@ -39,9 +39,9 @@ struct SimulationConfig {
   // (core/team.hpp) costs about a microsecond, but on a small case the data a thread must read
   // from the other core's cache can cost more than its half of the work saves: on the 2-core
   // machine of 2026-12-17 a second thread made the 500-grain demo 1.3-1.5x slower; on that of
-  // 2026-12-25, with the faster kernels and spinning workers, 1.43x faster with this at 100
-  // (bench/README.md). Kept until a lower value is measured on more machines and under
-  // ctest -j2. Tests of thread-count independence set 0.
+  // 2026-12-25, with this at 100 and spinning workers, 1.43x faster in the morning and 1.65x
+  // slower in the afternoon (bench/README.md): it depends on where the virtual machine's cores
+  // are. Tests of thread-count independence set 0.
   std::size_t parallel_min = 2048;
   // The vector kernels: pair and wall rows where the law has one (sim/pair_kernel_simd.hpp) and
   // the first half step (drift_kernel_simd.hpp); bitwise the results of the scalar loops, which
