@@ -95,8 +95,8 @@ size_t DriftRowsImpl(const DriftRows& a, size_t begin, size_t end, real_t* maxd2
         // much as the rest of the rotation)
         const auto near_unit = hn::Lt(hn::Abs(e), hn::Set(d, 1e-9));
         const V series_inv = hn::Sub(one, hn::Mul(half, e));
-        const V inv = hn::AllTrue(d, near_unit) ? series_inv
-                                                : hn::IfThenElse(near_unit, series_inv, hn::Div(one, hn::Sqrt(n2)));
+        const V inv =
+            hn::AllTrue(d, near_unit) ? series_inv : hn::IfThenElse(near_unit, series_inv, hn::Div(one, hn::Sqrt(n2)));
         ow = hn::IfThenElse(still, qw, hn::Mul(ow, inv));
         ox = hn::IfThenElse(still, qx, hn::Mul(ox, inv));
         oy = hn::IfThenElse(still, qy, hn::Mul(oy, inv));
