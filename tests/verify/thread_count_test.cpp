@@ -4,6 +4,8 @@
 // (compared by id with memcmp), the one-thread run with the scalar contact loop and the two-thread
 // run with the vectorised one. The reference is the one-thread run itself: any reduction whose
 // order depends on the thread count would show up as a last-bit difference that then grows.
+// Likewise the rebuild timing and the store order: the same pour with a quarter of the default
+// skin (about four times the rebuilds) and the store sorted by cell at every rebuild.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -27,7 +29,7 @@ struct Final {
   std::int64_t max_contacts = 0, wall_contacts = 0, rebuilds = 0;
 };
 
-Final pour(int threads, bool simd) {
+Final pour(int threads, bool simd, real_t skin = 0, int reorder_every = 20) {
   omp_set_num_threads(threads);
   state::MaterialTable mt;
   mt.add(test::material(5e7, 0.3, 2500, 0.5, 0.5, 0.05));
@@ -37,6 +39,8 @@ Final pour(int threads, bool simd) {
   cfg.dt = 1e-5;         // 0.26 of the Rayleigh step of the smallest grain (R = 1 mm)
   cfg.parallel_min = 0;  // every loop really runs on `threads` threads, however small
   cfg.simd = simd;
+  cfg.skin = skin;
+  cfg.reorder_every = reorder_every;
   sim::Simulation s(mt, cfg);
   s.add_wall(test::plane({0, 0, 0}, {0, 0, 1}));
   s.add_wall(test::plane({0, 0, 0}, {1, 0, 0}));
@@ -100,6 +104,23 @@ TEST(ThreadCount, PourIsBitwiseIdenticalOnOneAndTwoThreads) {
               std::memcmp(&a.w[u], &b.w[u], sizeof(Vec3)) != 0;
   }
   EXPECT_EQ(differ, 0) << differ << " of " << N << " grains differ between 1 and 2 threads";
+}
+
+// The rows' histories are carried across rebuilds by id and the sums go in id order, so neither
+// when the list is rebuilt nor where a grain sits in the store may change a bit.
+TEST(ThreadCount, PourIsBitwiseIdenticalForAnySkinAndStoreOrder) {
+  const Final a = pour(1, true);              // skin 0.2 R_min = 0.2 mm, sorted every 20 rebuilds
+  const Final b = pour(1, true, 0.05e-3, 1);  // a quarter of it, sorted at every rebuild
+  std::printf("[threads] pour: %lld rebuilds with the default skin, %lld with a quarter of it\n",
+              static_cast<long long>(a.rebuilds), static_cast<long long>(b.rebuilds));
+  EXPECT_GT(b.rebuilds, 2 * a.rebuilds);  // the rebuilds did come at other steps
+  int differ = 0;
+  for (int k = 0; k < N; ++k) {
+    const auto u = static_cast<std::size_t>(k);
+    differ += std::memcmp(&a.x[u], &b.x[u], sizeof(Vec3)) != 0 || std::memcmp(&a.v[u], &b.v[u], sizeof(Vec3)) != 0 ||
+              std::memcmp(&a.w[u], &b.w[u], sizeof(Vec3)) != 0;
+  }
+  EXPECT_EQ(differ, 0) << differ << " of " << N << " grains differ between the two skins";
 }
 
 }  // namespace
