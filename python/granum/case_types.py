@@ -17,7 +17,7 @@ class SimulationDict(TypedDict, total=False):
     dt_rayleigh_fraction: float
     # [m/s^2] gravitational acceleration
     gravity: Sequence[float]
-    # [m] neighbour-list skin
+    # [m] neighbour-list skin; sets only the speed: results are bitwise the same for any skin
     skin: float
     # PFC local non-viscous damping alpha (0.7 in Potyondy & Cundall (2004), Int. J. Rock Mech. Min. Sci., for quasi-static loading; docs/references.md)
     local_damping: float

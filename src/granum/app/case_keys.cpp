@@ -32,7 +32,8 @@ const KeyTable& simulation_keys() {
            "one of dt, dt_rayleigh_fraction",
            "dt = f dt_R, the Rayleigh step of the smallest grain of all sources"},
           {"gravity", KeyType::vec3, "m/s^2", {}, {}, "[0, 0, -9.81]", "gravitational acceleration"},
-          {"skin", KeyType::number, "m", Range::non_negative(), 0, "0 (= 0.2 R_min)", "neighbour-list skin"},
+          {"skin", KeyType::number, "m", Range::non_negative(), 0, "0 (= 0.2 R_min)",
+           "neighbour-list skin; sets only the speed: results are bitwise the same for any skin"},
           {"local_damping", KeyType::number, "-", Range::closed_open(0, 1), 0, "",
            "PFC local non-viscous damping alpha (0.7 in Potyondy & Cundall (2004), Int. J. Rock Mech. Min. Sci., for "
            "quasi-static loading; docs/references.md)"},
