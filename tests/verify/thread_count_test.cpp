@@ -85,6 +85,17 @@ Final pour(int threads, bool simd, real_t skin = 0, int reorder_every = 20) {
   return out;
 }
 
+// Grains whose position, velocity or spin differ in any bit between two runs.
+int differing(const Final& a, const Final& b) {
+  int differ = 0;
+  for (int k = 0; k < N; ++k) {
+    const auto u = static_cast<std::size_t>(k);
+    differ += std::memcmp(&a.x[u], &b.x[u], sizeof(Vec3)) != 0 || std::memcmp(&a.v[u], &b.v[u], sizeof(Vec3)) != 0 ||
+              std::memcmp(&a.w[u], &b.w[u], sizeof(Vec3)) != 0;
+  }
+  return differ;
+}
+
 // The two-thread run also uses the vectorised pair kernel (sim/pair_kernel_simd.hpp), the
 // one-thread run the scalar loop: both must give the same bits.
 TEST(ThreadCount, PourIsBitwiseIdenticalOnOneAndTwoThreads) {
@@ -97,12 +108,7 @@ TEST(ThreadCount, PourIsBitwiseIdenticalOnOneAndTwoThreads) {
   EXPECT_GT(a.max_contacts, 100);  // the pour did collide
   EXPECT_GT(a.wall_contacts, 10);
   EXPECT_GT(a.rebuilds, 5);
-  int differ = 0;
-  for (int k = 0; k < N; ++k) {
-    const auto u = static_cast<std::size_t>(k);
-    differ += std::memcmp(&a.x[u], &b.x[u], sizeof(Vec3)) != 0 || std::memcmp(&a.v[u], &b.v[u], sizeof(Vec3)) != 0 ||
-              std::memcmp(&a.w[u], &b.w[u], sizeof(Vec3)) != 0;
-  }
+  const int differ = differing(a, b);
   EXPECT_EQ(differ, 0) << differ << " of " << N << " grains differ between 1 and 2 threads";
 }
 
@@ -114,12 +120,7 @@ TEST(ThreadCount, PourIsBitwiseIdenticalForAnySkinAndStoreOrder) {
   std::printf("[threads] pour: %lld rebuilds with the default skin, %lld with a quarter of it\n",
               static_cast<long long>(a.rebuilds), static_cast<long long>(b.rebuilds));
   EXPECT_GT(b.rebuilds, 2 * a.rebuilds);  // the rebuilds did come at other steps
-  int differ = 0;
-  for (int k = 0; k < N; ++k) {
-    const auto u = static_cast<std::size_t>(k);
-    differ += std::memcmp(&a.x[u], &b.x[u], sizeof(Vec3)) != 0 || std::memcmp(&a.v[u], &b.v[u], sizeof(Vec3)) != 0 ||
-              std::memcmp(&a.w[u], &b.w[u], sizeof(Vec3)) != 0;
-  }
+  const int differ = differing(a, b);
   EXPECT_EQ(differ, 0) << differ << " of " << N << " grains differ between the two skins";
 }
 
